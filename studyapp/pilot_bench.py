@@ -47,6 +47,19 @@ def _manage(args: list[str], env: dict[str, str], step: str) -> str:
     return proc.stdout
 
 
+def _give_model(var_dir: Path, env: dict[str, str]) -> None:
+    """The private var dir gets the researcher's trained generator (linked, read-only use), or a
+    quick one trained into it: a pilot without the model would silently measure the rules."""
+    from cognition.generator.store import DEFAULT_MODEL_DIR, model_available
+
+    target = var_dir / "models" / "generator"
+    target.parent.mkdir(parents=True, exist_ok=True)
+    if model_available(DEFAULT_MODEL_DIR):
+        target.symlink_to(DEFAULT_MODEL_DIR.resolve(), target_is_directory=True)
+    else:
+        _manage(["train_generator", "--quick", "--out", str(target)], env, "train_generator")
+
+
 def _private_env(var_dir: Path) -> dict[str, str]:
     """The child's environment: its own var dir; never the researcher's database or Redis."""
     env = {k: v for k, v in os.environ.items() if k not in ("DATABASE_URL", "REDIS_URL")}
@@ -73,6 +86,7 @@ def run_bench(quick: bool = False) -> dict[str, float]:
         env = _private_env(var_dir)
         _manage(["migrate", "-v", "0"], env, "migrate")
         _manage(["seed_demo"], env, "seed_demo")
+        _give_model(var_dir, env)
         load_start = os.getloadavg()[0]
         t0 = time.perf_counter()
         stdout = _manage(["simulate_study", STUDY, "--participants", str(participants), "--seed", str(SEED),
@@ -81,6 +95,8 @@ def run_bench(quick: bool = False) -> dict[str, float]:
         wall = time.perf_counter() - t0
         load_end = os.getloadavg()[0]
         summary = parse_summary(stdout)
+        if "generator: model:" not in stdout:
+            raise RuntimeError(ERR_CHILD.format(step="generator", code=0, tail="the pilot ran without the model"))
         if not (var_dir / "report" / "report.html").is_file():
             raise RuntimeError(ERR_CHILD.format(step="report", code=0, tail="no report.html written"))
     finally:

@@ -42,6 +42,7 @@ class SimulatedParticipant:
     advance: Any = None  # a clock's ``advance`` when time is simulated, else None
     mood: Mood = field(default_factory=Mood)
     impression: Impression | None = None
+    offsets: dict[str, float] = field(default_factory=dict)  # this session's rating shift per trait
     think_times: list[float] = field(default_factory=list)
     errors: int = 0
 
@@ -55,7 +56,8 @@ class SimulatedParticipant:
         """Forget the last robot: each session is rated on its own."""
         assert self.style is not None
         self.mood = Mood()
-        self.impression = Impression(sensitivity=self.style.sensitivity)
+        self.impression = Impression(sensitivity=self.style.sensitivity, legibility=self.style.legibility)
+        self.offsets = self.style.session_offsets(self.rng)
 
     # HumanPlayer -------------------------------------------------------------------------------
     def think_time(self) -> float:

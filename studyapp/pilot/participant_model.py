@@ -7,13 +7,21 @@ sentences with their tone, misplacements, replacements) — and never the assign
 The model, documented for researchers:
 1. Impression: every observed action adds the cues of ``impressions.toml`` to five perceived
    traits, scaled by the bot's *sensitivity* (how much it notices, drawn per bot). Movement speed,
-   height, abruptness and path add their own cues; a sentence adds its tone.
+   height, abruptness and path add their own cues; a sentence adds its tone. What the robot does
+   without words is ambiguous to people: the cues of a non-verbal action and of movement
+   qualities are further scaled by the bot's *legibility* (how well it reads a gesture), while
+   words mean what they say.
 2. Perceived score per trait = 3 + 2·tanh(cues / (2 + 0.25·n_observed)): many consistent cues
    approach the scale ends, few or mixed cues stay near the middle.
-3. Answer to an item = round(score (6 − score if reverse-keyed) + acquiescence + noise), clipped
+3. Rating target per trait = 3 + gain·(score − 3) + the bot's own bias on that trait (how it sees
+   robots in general, the same in all its sessions) + a per-session offset (mood, the day). People
+   commit to their impressions to different degrees (*gain*), so ratings are far less extreme and
+   less consistent than the impressions: calibrated so that trait-score SDs (≈0.6–0.9) and mean
+   differences between poles are of the size the paper's participants gave (its Table 2).
+4. Answer to an item = round(target (6 − target if reverse-keyed) + acquiescence + noise), clipped
    to 1..5; *extreme* responders push answers away from the middle. *Rushers* answer at random,
    fast. Some bots fail the attention check (configurable rates).
-4. Reactions: an action may elicit one of its listed emotions (probabilities in the table), else
+5. Reactions: an action may elicit one of its listed emotions (probabilities in the table), else
    the mood drifts back to neutral; detached behaviour may bore the bot (attention drifts), task
    focus cues bring it back.
 """
@@ -29,12 +37,17 @@ from functools import cache
 from pathlib import Path
 from typing import Any
 
+from cognition.actions import CATALOGUE
 from questionnaires.instruments import Instrument
 
 TABLE_PATH = Path(__file__).with_name("impressions.toml")
 BFI_TRAITS = ("extraversion", "agreeableness", "conscientiousness", "emotional_stability", "openness")
 LEVEL_DEVIATION = {"low": -1.0, "mid": 0.0, "high": 1.0}
 DRIFT_TO_NEUTRAL_P = 0.35
+LEGIBILITY_RANGE = (0.3, 0.9)
+GAIN_RANGE = (0.25, 0.9)
+TRAIT_BIAS_SD = 0.4
+SESSION_SD = 0.35
 
 
 @cache
@@ -54,18 +67,34 @@ class ResponseStyle:
     noise_sd: float
     rushes: bool
     fails_attention: bool
+    legibility: float = 1.0            # how well it reads what the arm means without words
+    gain: float = 1.0                  # how far an impression moves the ratings away from 3
+    trait_bias: Mapping[str, float] = field(default_factory=dict)  # the bot's own view of robots, per trait
+    session_sd: float = 0.0            # how much its ratings shift from one session to the next
 
     @classmethod
     def draw(cls, rng: random.Random, *, rush_rate: float = 0.05, attention_fail_rate: float = 0.05) -> ResponseStyle:
         """Individual differences, drawn once per simulated participant."""
         return cls(
-            sensitivity=rng.uniform(0.5, 1.3),
-            acquiescence=rng.gauss(0.0, 0.25),
-            extremity=rng.uniform(0.0, 0.6),
-            noise_sd=rng.uniform(0.35, 0.8),
+            sensitivity=rng.uniform(0.3, 1.3),
+            acquiescence=rng.gauss(0.0, 0.3),
+            extremity=rng.uniform(0.0, 0.4),
+            noise_sd=rng.uniform(0.5, 1.0),
             rushes=rng.random() < rush_rate,
             fails_attention=rng.random() < attention_fail_rate,
+            legibility=rng.uniform(LEGIBILITY_RANGE[0], LEGIBILITY_RANGE[1]),
+            gain=rng.uniform(GAIN_RANGE[0], GAIN_RANGE[1]),
+            trait_bias={t: rng.gauss(0.0, TRAIT_BIAS_SD) for t in BFI_TRAITS},
+            session_sd=SESSION_SD,
         )
+
+    def session_offsets(self, rng: random.Random) -> dict[str, float]:
+        """This session's shift per trait: the bot's lasting bias plus today's mood."""
+        return {t: self.trait_bias.get(t, 0.0) + rng.gauss(0.0, self.session_sd) for t in BFI_TRAITS}
+
+    def rating_targets(self, scores: Mapping[str, float], offsets: Mapping[str, float]) -> dict[str, float]:
+        """What the bot means to answer per scale: its impression, committed to by `gain`, shifted."""
+        return {k: 3.0 + self.gain * (v - 3.0) + offsets.get(k, 0.0) for k, v in scores.items()}
 
 
 @dataclass
@@ -73,6 +102,7 @@ class Impression:
     """Cues accumulated over one session, per perceived trait."""
 
     sensitivity: float = 1.0
+    legibility: float = 1.0
     cues: dict[str, float] = field(default_factory=lambda: dict.fromkeys(BFI_TRAITS, 0.0))
     observed: int = 0
     sentences: int = 0
@@ -92,8 +122,10 @@ class Impression:
     def _observe_action(self, event: Mapping[str, Any]) -> None:
         table = impression_table()
         self.observed += 1
+        action = CATALOGUE.get(str(event.get("action")))
         entry = table["action"].get(str(event.get("action")), {})
-        self._add({k: v for k, v in entry.items() if k in BFI_TRAITS})
+        self._add({k: v for k, v in entry.items() if k in BFI_TRAITS},
+                  1.0 if action is not None and action.verbal else self.legibility)
         if str(event.get("action", "")).startswith("threatening"):
             self.threats += 1
         params = event.get("params") or {}
@@ -101,22 +133,23 @@ class Impression:
             return
         self.motions += 1
         m = table["motion"]
+        gesture = self.legibility
         self._add({
             "extraversion": m["velocity_extraversion"] * LEVEL_DEVIATION.get(params.get("velocity"), 0.0)
             + m["amplitude_extraversion"] * LEVEL_DEVIATION.get(params.get("amplitude"), 0.0),
             "agreeableness": m["acceleration_agreeableness"] * LEVEL_DEVIATION.get(params.get("acceleration"), 0.0),
             "emotional_stability": m["acceleration_stability"] * LEVEL_DEVIATION.get(params.get("acceleration"), 0.0),
-        })
+        }, gesture)
         if params.get("trajectory") == "indirect":
             self._add({"conscientiousness": m["indirect_conscientiousness"],
-                       "agreeableness": m["indirect_agreeableness"]})
+                       "agreeableness": m["indirect_agreeableness"]}, gesture)
         elif params.get("trajectory") == "direct":
-            self._add({"conscientiousness": m["direct_conscientiousness"]})
+            self._add({"conscientiousness": m["direct_conscientiousness"]}, gesture)
 
-    def _add(self, cues: Mapping[str, float]) -> None:
+    def _add(self, cues: Mapping[str, float], weight: float = 1.0) -> None:
         for trait, value in cues.items():
             if trait in self.cues:
-                self.cues[trait] += self.sensitivity * float(value)
+                self.cues[trait] += self.sensitivity * weight * float(value)
 
     def scores(self) -> dict[str, float]:
         """Perceived trait scores on the 1..5 scale (3 = no impression either way)."""
@@ -235,9 +268,9 @@ class Mood:
         return (self.emotion, self.attention) != before
 
 
-def observe_all(events: Iterable[Mapping[str, Any]], *, sensitivity: float) -> Impression:
+def observe_all(events: Iterable[Mapping[str, Any]], *, sensitivity: float, legibility: float = 1.0) -> Impression:
     """The impression a whole session's events leave."""
-    impression = Impression(sensitivity=sensitivity)
+    impression = Impression(sensitivity=sensitivity, legibility=legibility)
     for e in events:
         impression.observe(e)
     return impression

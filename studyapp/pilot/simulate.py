@@ -36,6 +36,7 @@ class PilotResult:
     wall_s: float = 0.0
     seconds: Counter[str] = field(default_factory=Counter)
     report_dir: Path | None = None
+    generator: str = ""  # which Personality Generator shaped the robot: "model:<mapping>" or "rules"
 
     @property
     def sessions_per_s(self) -> float:
@@ -47,6 +48,7 @@ class PilotResult:
         return {
             "participants": self.participants, "sessions": self.sessions, "valid_boards": self.valid_boards,
             "wall_s": round(self.wall_s, 2), "sessions_per_s": round(self.sessions_per_s, 3),
+            "generator": self.generator,
             **{f"time_{k}_s": round(v, 2) for k, v in sorted(self.seconds.items())},
             "report_dir": str(self.report_dir) if self.report_dir else "",
         }
@@ -109,8 +111,10 @@ def simulate_study(
         raise ValueError(ERR_PARTICIPANTS.format(n=participants))
     if not 1 <= workers <= 16:
         raise ValueError(ERR_WORKERS.format(n=workers))
+    from studyapp.session_runner import generator_label, shared_generator
+
     profile = profile or BotProfile()
-    result = PilotResult()
+    result = PilotResult(generator=generator_label(shared_generator()))
     t_start = time.perf_counter()
     jobs = [(study.pk, i, seed, profile) for i in range(participants)]
 

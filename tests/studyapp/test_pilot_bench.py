@@ -20,3 +20,18 @@ def test_child_never_sees_the_researchers_database(monkeypatch, tmp_path: Path):
     env = pilot_bench._private_env(tmp_path)
     assert "DATABASE_URL" not in env and "REDIS_URL" not in env
     assert env["PERSONALAB_VAR_DIR"] == str(tmp_path)
+
+
+def test_child_gets_the_researchers_trained_model(monkeypatch, tmp_path: Path):
+    """A pilot bench without the model would silently time the rule-based fallback."""
+    from cognition.generator import store
+
+    model = tmp_path / "researcher" / "models" / "generator"
+    model.mkdir(parents=True)
+    (model / store.MANIFEST_FILE).write_text("{}")
+    (model / store.WEIGHTS_FILE).write_bytes(b"")
+    monkeypatch.setattr(store, "DEFAULT_MODEL_DIR", model)
+    private = tmp_path / "private"
+    pilot_bench._give_model(private, pilot_bench._private_env(private))
+    assert store.model_available(private / "models" / "generator")
+    assert (private / "models" / "generator").resolve() == model.resolve()

@@ -14,6 +14,10 @@ from studyapp.pilot.bot import BotProfile
 from studyapp.pilot.simulate import simulate_study
 from studyapp.stack import Stack
 
+WARN_NO_MODEL = ("warning: no trained Personality Generator was found, so this pilot's robot follows the "
+                 "rule-based mapping, not the fine-tuned model a real session uses. Train it once with "
+                 "`python manage.py train_generator` (`make run` does this on first start).")
+
 
 class Command(BaseCommand):
     help = ("Pilot the study with simulated participants: they enroll (flagged pilot, never counted in the "
@@ -43,6 +47,10 @@ class Command(BaseCommand):
                            ("error-rate", error_rate)):
             if not 0 <= rate <= 1:
                 raise CommandError(f"--{name} must be between 0 and 1 (got {rate}).")
+        from studyapp.session_runner import generator_label, shared_generator
+
+        if generator_label(shared_generator()).startswith("rules"):
+            self.stderr.write(WARN_NO_MODEL)
         profile = BotProfile(error_rate=error_rate, rush_rate=rush_rate, attention_fail_rate=attention_fail_rate)
         out = None if no_report else (report_dir or settings.VAR_DIR / "pilots" / f"{study}-seed-{seed}")
         stack = Stack()

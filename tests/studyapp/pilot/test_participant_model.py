@@ -5,6 +5,8 @@ from __future__ import annotations
 import random
 import statistics
 
+import pytest
+
 from questionnaires.instruments import get_instrument
 from questionnaires.scoring import scale_scores
 from studyapp.pilot.participant_model import (
@@ -111,3 +113,53 @@ def test_open_impression_names_strong_traits():
     text = open_impression(observe_all(DISAGREEABLE, sensitivity=1).scores(), "en", random.Random(0))
     assert "rude" in text
     assert "scortese" in open_impression(observe_all(DISAGREEABLE, sensitivity=1).scores(), "it", random.Random(0))
+
+
+def test_gestures_read_less_clearly_than_words():
+    """Legibility scales what the arm says without words; a sentence's cue is taken at face value."""
+    gesture = [_action("visible_move_horizontal", velocity="high", amplitude="high", acceleration="mid",
+                       trajectory="direct")]
+    words = [_action("say_enthusiastic")]
+    clear = observe_all(gesture, sensitivity=1, legibility=1.0).cues["extraversion"]
+    vague = observe_all(gesture, sensitivity=1, legibility=0.4).cues["extraversion"]
+    assert vague == pytest.approx(0.4 * clear)
+    assert observe_all(words, sensitivity=1, legibility=0.4).cues == observe_all(words, sensitivity=1).cues
+
+
+def test_ratings_commit_to_impressions_by_gain_and_shift_by_bias():
+    style = ResponseStyle(**{**CALM.__dict__, "gain": 0.5, "trait_bias": {"extraversion": 0.3}, "session_sd": 0.0})
+    offsets = style.session_offsets(random.Random(0))
+    assert offsets["extraversion"] == pytest.approx(0.3) and offsets["agreeableness"] == 0.0
+    targets = style.rating_targets({"extraversion": 5.0, "agreeableness": 1.0}, offsets)
+    assert targets == pytest.approx({"extraversion": 4.3, "agreeableness": 2.0})
+
+
+def test_a_bots_bias_lasts_across_sessions_while_its_mood_varies():
+    style = ResponseStyle.draw(random.Random(3))
+    rng = random.Random(4)
+    sessions = [style.session_offsets(rng)["extraversion"] for _ in range(400)]
+    assert statistics.mean(sessions) == pytest.approx(style.trait_bias["extraversion"], abs=0.06)
+    assert 0.25 < statistics.stdev(sessions) < 0.45
+
+
+def _population_scores(events: list[dict], n: int, seed: int) -> list[float]:
+    """Extraversion scores of n drawn bots who all watched the same session."""
+    bfi = get_instrument("bfi10")
+    out = []
+    for i in range(n):
+        rng = random.Random(f"{seed}:{i}")
+        style = ResponseStyle.draw(rng, rush_rate=0.0, attention_fail_rate=0.0)
+        impression = observe_all(events, sensitivity=style.sensitivity, legibility=style.legibility)
+        targets = style.rating_targets(impression.scores(), style.session_offsets(rng))
+        out.append(scale_scores(bfi, answer_instrument(bfi, targets, style, rng))["extraversion"])
+    return out
+
+
+def test_a_population_of_bots_disagrees_like_people_do():
+    """Calibration: ratings spread as in the paper's Table 2 (SD ≈ 0.6-0.9 per pole), and opposite
+    poles overlap — detectable, never a perfect separation (U = 0) as with identical raters."""
+    high, low = _population_scores(EXTROVERT, 200, 1), _population_scores(INTROVERT, 200, 2)
+    assert 0.5 < statistics.stdev(high) < 1.1 and 0.5 < statistics.stdev(low) < 1.1
+    assert 0.8 < statistics.mean(high) - statistics.mean(low) < 2.5
+    overlap = sum(h <= lo for h in high[:60] for lo in low[:60]) / 3600  # P(high rater ≤ low rater)
+    assert 0.01 < overlap < 0.3

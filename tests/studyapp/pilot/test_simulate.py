@@ -34,6 +34,7 @@ def test_pilot_runs_real_sessions_and_never_touches_the_balance(small_study, tmp
         assert {"start", "action", "human_move", "perception", "plan", "end"} <= kinds
         start = SessionEvent.objects.get(session=s, kind="start").payload
         assert start["generator"].split(":")[0] in ("model", "rules")  # the data says which generator acted
+        assert result.generator == start["generator"]  # ... and so does the pilot's summary
         perception = SessionEvent.objects.filter(session=s, kind="perception").first().payload
         assert perception["source"] == "bot"
         assert Response.objects.filter(session=s, status="submitted").count() == 2
@@ -53,3 +54,17 @@ def test_pilot_command_and_bad_input(small_study, tmp_path):
         call_command("simulate_study", "pilot-me", "--participants", "1", "--rush-rate", "2")
     with pytest.raises(CommandError, match="no study"):
         call_command("simulate_study", "nope", "--participants", "1")
+
+
+def test_pilot_command_warns_when_the_robot_would_follow_the_rules(small_study, monkeypatch):
+    """Without a trained model the pilot still runs, but the researcher is told it is not the real robot."""
+    from io import StringIO
+
+    from cognition.generator.rules import RuleBasedGenerator
+    from studyapp import session_runner
+
+    monkeypatch.setattr(session_runner, "_GENERATOR", RuleBasedGenerator())
+    out, err = StringIO(), StringIO()
+    call_command("simulate_study", "pilot-me", "--participants", "1", "--no-report", stdout=out, stderr=err)
+    assert "no trained Personality Generator" in err.getvalue()
+    assert "generator: rules:" in out.getvalue()
