@@ -43,6 +43,11 @@ def _range(series: pd.Series, digits: int = 2) -> str:
     return lo if lo == hi else f"{lo}–{hi}"
 
 
+def count(n: int, noun: str, plural: str | None = None) -> str:
+    """"1 session", "2 sessions": a report is read by people, so numbers agree with their nouns."""
+    return f"{n} {noun if n == 1 else plural or noun + 's'}"
+
+
 def methods_paragraph(tables: ReportTables, versions: dict[str, str], *,
                       include_pilot: bool, min_theme_count: int) -> str:
     """One paragraph describing sample, measures and analysis with the numbers filled in."""
@@ -59,11 +64,12 @@ def methods_paragraph(tables: ReportTables, versions: dict[str, str], *,
                            ("excluded_manual", "excluded manually"))
         if int(total[col])
     ]
-    excl = (f"{int(total.excluded_sessions)} sessions were excluded ({'; '.join(reasons)})"
-            if int(total.excluded_sessions) else "no session was excluded")
+    n_excl, n_pilot = int(total.excluded_sessions), int(total.pilot_left_out)
+    excl = (f"{count(n_excl, 'session')} {'was' if n_excl == 1 else 'were'} excluded ({'; '.join(reasons)})"
+            if n_excl else "no session was excluded")
     pilot = ("Pilot sessions were included and are flagged in the data." if include_pilot
-             else f"{int(total.pilot_left_out)} pilot sessions were left out."
-             if int(total.pilot_left_out) else "")
+             else f"{count(n_pilot, 'pilot session')} {'was' if n_pilot == 1 else 'were'} left out."
+             if n_pilot else "")
     rel = tables.reliability[tables.reliability["condition"] == "all"]
     low = rel.loc[rel["alpha"].idxmin()] if rel["alpha"].notna().any() else None
     alpha_text = (
@@ -74,9 +80,10 @@ def methods_paragraph(tables: ReportTables, versions: dict[str, str], *,
         if low is not None else "Reliability could not be computed"
     )
     return (
-        f"Participants. {int(total.participants)} participants ({per}) completed "
-        f"{int(total.sessions)} sessions; {excl}, leaving {int(total.analysed_sessions)} "
-        f"sessions from {int(total.analysed_participants)} participants for analysis. {pilot} "
+        f"Participants. {count(int(total.participants), 'participant')} ({per}) completed "
+        f"{count(int(total.sessions), 'session')}; {excl}, leaving "
+        f"{count(int(total.analysed_sessions), 'session')} from "
+        f"{count(int(total.analysed_participants), 'participant')} for analysis. {pilot} "
         f"Measures. After each session participants rated the robot on the BFI-10 (observer "
         f"form, 5-point Likert scale); a trait score is the mean of its two items after reverse "
         f"keying. {alpha_text}. "

@@ -185,3 +185,10 @@ def test_report_before_any_data(tmp_path: Path):
     assert (tmp_path / "report.html").exists() and (tmp_path / "report.pdf").exists()
     assert result.tables.sample["sessions"].tolist() == [0]
     assert tuple(pd.read_csv(tmp_path / "table2_poles.csv").columns) == TABLE2_COLUMNS
+
+
+def test_counts_agree_with_their_nouns():
+    from studyapp.analysis.methods import count
+
+    assert count(1, "session") == "1 session" and count(0, "session") == "0 sessions"
+    assert count(2, "pilot session") == "2 pilot sessions"
