@@ -9,7 +9,7 @@ through Redis under one key family per session, named here only:
 - ``frames``: webcam frames in transit (a short capped list; pixels are never written to disk);
 - ``control``: experimenter commands (pause, resume, abort, wizard overrides) for the worker;
 - ``state``: what the page needs to refuse an impossible click at once (whose turn, the board);
-- ``viewer``: the 127.0.0.1 port of the session's viser server, so the proxy can find it.
+- ``viewer``: ``host:port`` of the session's viser server (in the worker), so the proxy can find it.
 
 Durable facts (status, events) live in the database; this is only the wire.
 """
@@ -146,16 +146,19 @@ def get_state(session_id: int, *, r: Any = None) -> dict[str, Any]:
 
 
 # --- viewer ------------------------------------------------------------------------------------
-def set_viewer_port(session_id: int, port: int, *, r: Any = None) -> None:
-    """Record where the session's viser server listens (127.0.0.1 only)."""
-    (r or client()).set(key(session_id, "viewer"), str(port), ex=STATE_TTL_S)
+def set_viewer(session_id: int, host: str, port: int, *, r: Any = None) -> None:
+    """Record where the session's viser server listens, as the web server reaches it."""
+    (r or client()).set(key(session_id, "viewer"), f"{host}:{port}", ex=STATE_TTL_S)
 
 
-def viewer_port(session_id: int, *, r: Any = None) -> int | None:
-    """The viser port of a running session, or None."""
+def viewer(session_id: int, *, r: Any = None) -> tuple[str, int] | None:
+    """(host, port) of a running session's viser server, or None."""
     value = (r or client()).get(key(session_id, "viewer"))
+    if value is None:
+        return None
+    host, _, port = (value.decode() if isinstance(value, bytes) else str(value)).rpartition(":")
     try:
-        return int(value) if value is not None else None
+        return (host or "127.0.0.1"), int(port)
     except ValueError:
         return None
 

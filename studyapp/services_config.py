@@ -74,3 +74,28 @@ def redis_client() -> object:
     if endpoint.socket_path is not None:
         return redis.Redis(unix_socket_path=str(endpoint.socket_path))
     return redis.Redis.from_url(endpoint.url)
+
+
+@dataclass(frozen=True)
+class ViewerAddress:
+    """Where a worker's viser servers listen, and the host name the web server reaches them by.
+
+    Embedded default: loopback only (viser has no authentication; the proxy checks the token).
+    When workers run on other machines, ``PERSONALAB_VIEWER_BIND`` (e.g. ``0.0.0.0``) opens the
+    viewers to the lab's private network and ``PERSONALAB_VIEWER_HOST`` names this worker as the
+    web server sees it (default: this machine's host name).
+    """
+
+    bind: str
+    advertise: str
+
+
+def viewer_address(env: Mapping[str, str] | None = None) -> ViewerAddress:
+    """The worker's viewer bind address and advertised host, from the environment."""
+    import socket
+
+    env = os.environ if env is None else env
+    bind = env.get("PERSONALAB_VIEWER_BIND", "127.0.0.1").strip() or "127.0.0.1"
+    loopback = bind in ("127.0.0.1", "localhost", "::1")
+    advertise = env.get("PERSONALAB_VIEWER_HOST", "").strip() or ("127.0.0.1" if loopback else socket.getfqdn())
+    return ViewerAddress(bind=bind, advertise=advertise)

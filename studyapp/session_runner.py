@@ -473,9 +473,11 @@ def run_live_session(session_id: int, *, config: LiveConfig | None = None,
     if config.viewer:
         try:
             from robot.viewer import SessionViewer
+            from studyapp.services_config import viewer_address
 
-            viewer = SessionViewer()
-            live_state.set_viewer_port(session.pk, viewer.start())
+            where = viewer_address()
+            viewer = SessionViewer(host=where.bind)
+            live_state.set_viewer(session.pk, where.advertise, viewer.start())
         except Exception:
             log.exception("viewer could not start; the session runs without 3D view")
             viewer = None

@@ -1,6 +1,7 @@
 """The 3D viewer behind the participant's link: an ASGI proxy to the session's viser server.
 
-viser has no authentication and listens on 127.0.0.1 in the worker; the browser reaches it as
+viser has no authentication and listens in the worker (on 127.0.0.1 unless the lab runs workers on
+other machines: ``services_config.viewer_address``); the browser reaches it only as
 ``/p/<token>/viewer/…`` (HTTP for the client files, a websocket for the scene) and only after
 the token is checked: an unknown token gets 403, a participant without a running session 404.
 The websocket's ``viser-v<version>`` subprotocol is passed through, so the pinned viser client
@@ -29,8 +30,11 @@ Receive = Any
 Send = Any
 
 
-def _lookup(token: str) -> tuple[bool, int | None]:
-    """(token known, port of its running session's viewer or None)."""
+Upstream = tuple[str, int]
+
+
+def _lookup(token: str) -> tuple[bool, Upstream | None]:
+    """(token known, (host, port) of its running session's viewer or None)."""
     from studyapp import live_state
     from studyapp.models import Participant, Session
 
@@ -41,10 +45,15 @@ def _lookup(token: str) -> tuple[bool, int | None]:
         Session.Status.RUNNING, Session.Status.PAUSED)).order_by("index").only("id").first()
     if session is None:
         return True, None
-    return True, live_state.viewer_port(session.pk)
+    return True, live_state.viewer(session.pk)
 
 
-async def resolve(token: str) -> tuple[bool, int | None]:
+def _netloc(upstream: Upstream) -> str:
+    host, port = upstream
+    return f"[{host}]:{port}" if ":" in host else f"{host}:{port}"
+
+
+async def resolve(token: str) -> tuple[bool, Upstream | None]:
     """Async wrapper: the lookup touches the database and Redis."""
     return await sync_to_async(_lookup, thread_sensitive=False)(token)
 
@@ -62,11 +71,11 @@ class ViewerProxy:
                 await send({"type": "websocket.close", "code": 4404})
             return
         token, rest = match.group("token"), match.group("rest")
-        known, port = await resolve(token)
+        known, where = await resolve(token)
         if scope["type"] == "http":
-            await self._http(scope, receive, send, known=known, port=port, rest=rest)
+            await self._http(scope, receive, send, known=known, where=where, rest=rest)
         elif scope["type"] == "websocket":
-            await self._websocket(scope, receive, send, known=known, port=port)
+            await self._websocket(scope, receive, send, known=known, where=where)
 
     # --- HTTP --------------------------------------------------------------------------------
     @staticmethod
@@ -77,7 +86,7 @@ class ViewerProxy:
                                                   (b"content-length", str(len(body)).encode())]})
         await send({"type": "http.response.body", "body": body})
 
-    async def _http(self, scope: Scope, receive: Receive, send: Send, *, known: bool, port: int | None,
+    async def _http(self, scope: Scope, receive: Receive, send: Send, *, known: bool, where: Upstream | None,
                     rest: str | None) -> None:
         while True:  # drain the request body (viser is GET-only)
             message = await receive()
@@ -91,14 +100,14 @@ class ViewerProxy:
             await send({"type": "http.response.start", "status": 301, "headers": [(b"location", location)]})
             await send({"type": "http.response.body", "body": b""})
             return
-        if port is None:
+        if where is None:
             await self._http_reply(send, 404, NOT_RUNNING)
             return
         if scope.get("method", "GET") not in ("GET", "HEAD"):
             await self._http_reply(send, 405, b"Method not allowed")
             return
         query = scope.get("query_string", b"").decode("latin-1")
-        url = f"http://127.0.0.1:{port}{rest}" + (f"?{query}" if query else "")
+        url = f"http://{_netloc(where)}{rest}" + (f"?{query}" if query else "")
         headers = {k.decode("latin-1"): v.decode("latin-1") for k, v in scope.get("headers", [])
                    if k.lower() in (b"accept", b"accept-encoding", b"if-none-match", b"if-modified-since")}
         if self._client is None:
@@ -123,14 +132,14 @@ class ViewerProxy:
 
     # --- websocket ---------------------------------------------------------------------------
     async def _websocket(self, scope: Scope, receive: Receive, send: Send, *, known: bool,
-                         port: int | None) -> None:
+                         where: Upstream | None) -> None:
         first = await receive()
         if first["type"] != "websocket.connect":
             return
         if not known:
             await send({"type": "websocket.close", "code": 4403})
             return
-        if port is None:
+        if where is None:
             await send({"type": "websocket.close", "code": 4404})
             return
         import websockets
@@ -138,9 +147,9 @@ class ViewerProxy:
 
         protocols = [Subprotocol(p) for p in scope.get("subprotocols", []) if p.startswith("viser-")]
         try:
-            upstream = await websockets.connect(f"ws://127.0.0.1:{port}/", subprotocols=protocols or None,
-                                                max_size=64 * 1024 * 1024, compression=None,
-                                                open_timeout=UPSTREAM_TIMEOUT_S)
+            upstream = await websockets.connect(f"ws://{_netloc(where)}/", subprotocols=protocols or None,
+                                             max_size=64 * 1024 * 1024, compression=None,
+                                             open_timeout=UPSTREAM_TIMEOUT_S)
         except (TimeoutError, OSError, websockets.WebSocketException):
             await send({"type": "websocket.close", "code": 1011})
             return

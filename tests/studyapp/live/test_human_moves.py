@@ -161,3 +161,11 @@ def test_stale_heartbeat_marks_interrupted_then_restart_and_resume(redis, partic
     session.refresh_from_db()
     assert (session.status, session.attempt) == (Session.Status.RUNNING, 2) and session.seed != old_seed
     assert queued == [session.pk]
+
+
+def test_viewer_address_round_trips_through_redis(redis):
+    """The worker records host:port of the session's viser server; the proxy reads it back."""
+    live_state.set_viewer(7, "worker-2.lab", 40123)
+    assert live_state.viewer(7) == ("worker-2.lab", 40123)
+    live_state.clear(7)
+    assert live_state.viewer(7) is None

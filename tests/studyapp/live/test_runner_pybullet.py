@@ -55,7 +55,7 @@ def test_pybullet_session_streams_frames_and_stops_on_abort(redis, participant, 
     assert start.payload["embodiment"] == "pybullet"
     assert made and made[0].published > 0 and made[0]._frames_seen
     assert Session.objects.get(pk=session.pk).worker == ""
-    assert live_state.viewer_port(session.pk) is None  # the viewer is gone with the session
+    assert live_state.viewer(session.pk) is None  # the viewer is gone with the session
 
 
 def test_resume_rebuilds_the_stored_board_in_the_simulation():
