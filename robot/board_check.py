@@ -91,8 +91,8 @@ def random_trial(body: PyBulletEmbodiment, rng: random.Random) -> TrialResult:
                 body.bodies.blocks[name], (x + r * math.cos(a), y + r * math.sin(a), top + half),
                 p.getQuaternionFromEuler((0, 0, yaw)), physicsClientId=c)
             cells[cell] = colour
-        cam = dataclasses.replace(
-            body.camera,
+        cam = dataclasses.replace(  # perception's own window, on a camera that was bumped
+            body.board_camera,
             eye=tuple(v + rng.uniform(-CAMERA_SHIFT_M, CAMERA_SHIFT_M) for v in body.camera.eye),
             target=tuple(v + rng.uniform(-CAMERA_SHIFT_M, CAMERA_SHIFT_M)
                          for v in body.camera.target),

@@ -26,7 +26,7 @@ from cognition.embodiment import BoardObservation, Cell, Colour, MotionResult
 from cognition.parameters import BehaviourParameters
 from cognition.perception.board import BoardCalibration, perceive_board
 from robot import jaco2, kinematics, motion, urdf
-from robot.camera import Lighting, OverheadCamera, calibrate, render
+from robot.camera import Lighting, OverheadCamera, board_camera, calibrate, render
 from robot.gestures import (
     GESTURES,
     SAFE_POSITION,
@@ -170,7 +170,11 @@ class PyBulletEmbodiment:
         self._fingers = jaco2.GRIPPER_OPEN
         self._q = np.array(jaco2.HOME)
         self._ee = kinematics.fk(self._q)[:3, 3]
-        self.calibration: BoardCalibration = calibrate(self.camera, self.layout)
+        #: what board perception renders: the camera's window around the board (fewer pixels, the
+        #: same ones); render() still gives the whole frame
+        self.board_camera: OverheadCamera = board_camera(self.camera, self.layout,
+                                                         BoardCalibration.search_margin)
+        self.calibration: BoardCalibration = calibrate(self.board_camera, self.layout)
 
     # ------------------------------------------------------------------ lifecycle
     def setup(self) -> None:
@@ -307,11 +311,11 @@ class PyBulletEmbodiment:
 
     def _observe_board(self) -> BoardObservation:
         if not self.memo_board:
-            return perceive_board(self.render(), self.calibration)
+            return perceive_board(self.render(self.board_camera), self.calibration)
         key = self._scene_key()
         if self._board_memo is not None and self._board_memo[0] == key:
             return self._board_memo[1]
-        board = perceive_board(self.render(), self.calibration)
+        board = perceive_board(self.render(self.board_camera), self.calibration)
         self._board_memo = (key, board)
         return board
 

@@ -30,3 +30,17 @@ def test_perception_accuracy_on_randomised_scenes(embodiment):
     misalign_right = sum(set(t.truth.misaligned) == set(t.seen.misaligned) for t in trials)
     assert misalign_right / len(trials) >= 0.9
     assert any(t.truth.misaligned for t in trials)
+
+
+def test_board_window_is_the_same_pixels_as_the_whole_frame(embodiment):
+    """Perception renders only its search window: an exact crop of the full frame, far fewer pixels."""
+    embodiment.reset(3)
+    embodiment.place_human_block(0)
+    embodiment.place_human_block(8)
+    u0, v0, w, h = embodiment.board_camera.roi
+    full, window = embodiment.render(), embodiment.render(embodiment.board_camera)
+    assert window.shape == (h, w, 3) and w * h < 0.7 * full.shape[0] * full.shape[1]
+    assert np.array_equal(full[v0:v0 + h, u0:u0 + w], window)
+    corners = np.array(embodiment.calibration.corners_px)  # the calibration speaks the window's pixels
+    assert np.allclose(corners, np.array(calibrate(OverheadCamera(), SceneLayout()).corners_px) - (u0, v0))
+    assert embodiment.observe_board().cells[0] == "B" and embodiment.observe_board().cells[8] == "B"
