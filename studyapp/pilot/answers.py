@@ -22,8 +22,7 @@ def answer_questionnaires(*, participant: Participant, session: Session, bot: Si
     """Submit every instrument of the study for this session, as the bot perceived it; returns how many."""
     assert bot.impression is not None and bot.style is not None
     study = participant.study
-    perceived = {**bot.impression.scores(), **bot.impression.godspeed_scores()}
-    scores = bot.style.rating_targets(perceived, bot.offsets)
+    scores = bot.rating_targets()
     submitted = 0
     for name in q_selectors.study_instruments(study=study):
         instrument = get_instrument(name)

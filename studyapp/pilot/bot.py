@@ -95,6 +95,12 @@ class SimulatedParticipant:
         self.mood.attention = "attentive"  # playing brings attention back
         return cell
 
+    def rating_targets(self) -> dict[str, float]:
+        """What it means to answer per scale after this session: impression, committed to, shifted."""
+        assert self.impression is not None and self.style is not None
+        perceived = {**self.impression.scores(), **self.impression.godspeed_scores()}
+        return self.style.rating_targets(perceived, self.offsets)
+
     # UserPerception ----------------------------------------------------------------------------
     def current(self) -> UserState:
         """What a camera would see now."""

@@ -276,7 +276,7 @@ async def answer_over_http(base_url: str, token: str, bot: SimulatedParticipant,
     from studyapp.pilot.participant_model import answer_instrument, open_impression
 
     assert bot.impression is not None and bot.style is not None
-    scores = {**bot.impression.scores(), **bot.impression.godspeed_scores()}
+    scores = bot.rating_targets()
     who = token[:6]
     async with httpx.AsyncClient(base_url=base_url, follow_redirects=True, timeout=60) as client:
         resp = await _timed(result, result.page_ms, client.get(f"/p/{token}/"))
