@@ -79,6 +79,7 @@ def verify() -> dict[str, dict[str, Any]]:
             "human_turns": sum(1 for _, k, p in rows if k == "turn" and p.get("turn") == "human"),
             "end_valid": [p["valid"] for _, k, p in rows if k == "end"],
             "kinds": sorted({k for _, k, _ in rows}),
+            "generator": [p.get("generator") for _, k, p in rows if k == "start"],
         }
     return out
 

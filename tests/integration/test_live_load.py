@@ -3,8 +3,8 @@
 N websocket bots (``PERSONALAB_LIVE_LOAD_N``, default 8) play pilot sessions with the real
 PyBullet arm, headless and not wall-paced, on a private stack with enough worker processes for
 them (``PERSONALAB_LIVE_LOAD_WORKERS``, default N up to 8): the shared ``live_stack`` keeps its
-two. Its var/ holds no trained generator, so sessions use the rule-based Personality Generator
-(loading the model in every worker process would dominate the time and memory, not the load).
+two. Its var/ gets a quickly trained Personality Generator (as the shared stack does), so every
+session's robot is shaped by the fine-tuned model, loaded once per worker process.
 """
 
 from __future__ import annotations
@@ -69,6 +69,8 @@ def load_stack(tmp_path_factory) -> Iterator[LoadStack]:
     stack = Stack(env=env, log_dir=var / "logs")
     port = _free_port()
     subprocess.run([sys.executable, "manage.py", "migrate", "--verbosity", "0"], cwd=ROOT, env=env, check=True)
+    subprocess.run([sys.executable, "manage.py", "train_generator", "--quick"], cwd=ROOT, env=env, check=True,
+                   capture_output=True, timeout=900)
     try:
         stack.start_redis()
         stack.start_worker(concurrency=WORKERS, timeout=120)
@@ -95,3 +97,4 @@ def test_concurrent_live_sessions_lose_and_duplicate_nothing(load_stack):
     assert summary["questionnaires_finished"] == N
     assert summary["reconnects"] >= 1 and summary["refused"] >= 1  # the drop and misclick paths ran
     assert all(db["end_valid"] == [True] for db in stored.values())
+    assert all(len(db["generator"]) == 1 and db["generator"][0].startswith("model:") for db in stored.values())
