@@ -107,3 +107,8 @@ def publish_event(session_id: int, envelope: Mapping[str, Any]) -> None:
 def publish_notice(session_id: int, notice: Mapping[str, Any]) -> None:
     """A transient message (not stored): e.g. a refused click, a viewer that is ready."""
     _send((session_group(session_id),), {"type": "session.notice", "notice": dict(notice)})
+
+
+def publish_health(group: str, reply: Mapping[str, Any]) -> None:
+    """A worker's answer to a dashboard health probe (the probe's own group; nothing is stored)."""
+    _send((group,), {"type": "health.reply", **reply})

@@ -5,10 +5,8 @@ from __future__ import annotations
 import socket
 from collections.abc import Callable
 
-from asgiref.sync import async_to_sync
 from celery import Task, shared_task
 from celery.signals import worker_init, worker_ready
-from channels.layers import get_channel_layer
 from django.utils import timezone
 
 from studyapp.consumers import HEALTH_GROUP_PREFIX
@@ -17,11 +15,10 @@ from studyapp.consumers import HEALTH_GROUP_PREFIX
 @shared_task(name="studyapp.health_check")
 def health_check(probe: str) -> str:
     """Answer a dashboard probe through the Channels layer, proving worker ↔ Redis ↔ ASGI work."""
+    from studyapp import events_bus
+
     worker = socket.gethostname()
-    async_to_sync(get_channel_layer().group_send)(
-        HEALTH_GROUP_PREFIX + probe[:64],
-        {"type": "health.reply", "worker": worker, "at": timezone.now().isoformat()},
-    )
+    events_bus.publish_health(HEALTH_GROUP_PREFIX + probe[:64], {"worker": worker, "at": timezone.now().isoformat()})
     return worker
 
 
