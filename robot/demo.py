@@ -2,8 +2,9 @@
 
 Runs a short scripted game for the personality (trajectory.csv: t, x, y, z, action) and, like the
 paper's Fig. 4, one 3D plot per trait comparing the end-effector paths of its two poles (negative
-pole green, positive red) under the same script and seed. Parameters come from the rule-based
-Personality Generator, so the plots show what the mapping makes of each pole.
+pole green, positive red) under the same script and seed. Parameters come from the fine-tuned
+Personality Generator when one is trained (as in a study), else from the rule-based mapping it
+learns (``--rules`` forces the mapping); summary.json says which.
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from cognition.actions import CATALOGUE, get_action  # noqa: E402
-from cognition.generator import RuleBasedGenerator  # noqa: E402
+from cognition.generator import RuleBasedGenerator, default_generator  # noqa: E402
 from cognition.parameters import ParameterGenerator  # noqa: E402
 from cognition.personality import TRAITS, Personality  # noqa: E402
 from robot.embodiment import PyBulletEmbodiment, TrajectorySample  # noqa: E402
@@ -132,10 +133,11 @@ def run_demo(personality: Personality, out: Path, *, seed: int = 0, quick: bool 
              generator: ParameterGenerator | None = None) -> dict[str, object]:
     """Write trajectory.csv, personality.png and trait_{C,E,A}.png into `out`."""
     out.mkdir(parents=True, exist_ok=True)
-    gen = generator or RuleBasedGenerator()
+    gen = generator or default_generator()
     body = PyBulletEmbodiment(seed=seed)
     body.setup()
-    summary: dict[str, object] = {"personality": personality.as_text(), "seed": seed}
+    summary: dict[str, object] = {"personality": personality.as_text(), "seed": seed,
+                                  "generator": "rules" if isinstance(gen, RuleBasedGenerator) else "model"}
     try:
         main = run_script(body, personality, gen, script_for(personality, quick=quick), seed)
         write_csv(main, out / "trajectory.csv")
@@ -165,9 +167,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--out", required=True, type=Path, help="output directory")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--quick", action="store_true", help="a three-step script (for tests)")
+    parser.add_argument("--rules", action="store_true", help="use the rule-based mapping, not the trained model")
     args = parser.parse_args(argv)
     summary = run_demo(Personality.parse(args.personality), args.out, seed=args.seed,
-                       quick=args.quick)
+                       quick=args.quick, generator=RuleBasedGenerator() if args.rules else None)
     print(json.dumps(summary))
     return 0
 

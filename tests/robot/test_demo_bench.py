@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import json
 
 import pytest
 
@@ -27,6 +28,13 @@ def test_demo_writes_csv_and_trait_plots(tmp_path):
     assert {r[4] for r in rows[1:]} >= {"pick_place_precise", "visible_move_horizontal"}
     for trait in "CEA":
         assert (tmp_path / f"trait_{trait}.png").stat().st_size > 10_000
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["generator"] in ("model", "rules")  # the model when trained, and it says so
+
+
+def test_demo_can_be_told_to_use_the_rules(tmp_path):
+    assert main(["--personality", "C=1,E=0,A=0", "--out", str(tmp_path), "--quick", "--rules"]) == 0
+    assert json.loads((tmp_path / "summary.json").read_text())["generator"] == "rules"
 
 
 @pytest.mark.slow
