@@ -109,6 +109,25 @@ def job_status(*, job_id: str) -> JobStatus | None:
     return JobStatus(**json.loads(path.read_text(encoding="utf-8")))
 
 
+def jobs_prune(*, older_than_s: float, now: float | None = None) -> list[str]:
+    """Delete finished jobs not touched for `older_than_s` (their files are copies: the database
+    keeps the data and any report or export can be made again); running jobs are never touched.
+    A directory without a readable status counts as finished by its own modification time."""
+    now = time.time() if now is None else now
+    root, removed = jobs_root(), []
+    if not root.is_dir():
+        return removed
+    for directory in root.iterdir():
+        status = job_status(job_id=directory.name) if directory.is_dir() else None
+        if status is not None and not status.done:
+            continue
+        touched = status.updated_at if status is not None else directory.stat().st_mtime
+        if now - touched > older_than_s and directory.is_dir():
+            shutil.rmtree(directory, ignore_errors=True)
+            removed.append(directory.name)
+    return removed
+
+
 def job_create(*, kind: Kind, study: Study, user: Any, params: dict[str, Any]) -> JobStatus:
     """A new job directory with a PENDING status; its id is also the Celery task id."""
     status = JobStatus(id=str(uuid.uuid4()), kind=kind, study=study.slug,

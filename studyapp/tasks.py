@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import logging
+import os
 import socket
 from collections.abc import Callable
 
@@ -10,6 +12,8 @@ from celery.signals import worker_init, worker_ready
 from django.utils import timezone
 
 from studyapp.consumers import HEALTH_GROUP_PREFIX
+
+log = logging.getLogger(__name__)
 
 
 @shared_task(name="studyapp.health_check")
@@ -25,6 +29,7 @@ def health_check(probe: str) -> str:
 SESSION_SOFT_LIMIT_S = 3 * 3600
 SESSION_HARD_LIMIT_S = SESSION_SOFT_LIMIT_S + 120
 CHECK_INTERRUPTED_EVERY_S = 10.0
+PRUNE_JOBS_EVERY_S = 6 * 3600.0
 
 
 @shared_task(name="studyapp.run_session", acks_late=True, reject_on_worker_lost=False,
@@ -54,13 +59,32 @@ def check_interrupted() -> list[int]:
     return sessions_check_interrupted(stale_after_s=LiveConfig.from_env().stale_after_s)
 
 
+@shared_task(name="studyapp.prune_jobs")
+def prune_jobs() -> list[str]:
+    """Periodic (beat): finished report/export/pilot jobs older than PERSONALAB_JOBS_KEEP_DAYS go."""
+    from studyapp.jobs import jobs_prune
+
+    return jobs_prune(older_than_s=jobs_keep_days() * 86400)
+
+
+def jobs_keep_days() -> float:
+    """How long finished jobs' files are kept (days, default 30; the data stay in the database)."""
+    raw = os.environ.get("PERSONALAB_JOBS_KEEP_DAYS", "30")
+    try:
+        return max(1.0, float(raw))
+    except ValueError:
+        log.warning("PERSONALAB_JOBS_KEEP_DAYS=%r is not a number of days; keeping jobs 30 days", raw)
+        return 30.0
+
+
 def _install_beat_schedule() -> None:
-    """The beat entry lives next to its task, so a worker started with -B checks by itself."""
+    """The beat entries live next to their tasks, so a worker started with -B runs them by itself."""
     from celery import current_app
 
     schedule = dict(current_app.conf.beat_schedule or {})
     schedule.setdefault("check-interrupted-sessions", {
         "task": "studyapp.check_interrupted", "schedule": CHECK_INTERRUPTED_EVERY_S})
+    schedule.setdefault("prune-old-jobs", {"task": "studyapp.prune_jobs", "schedule": PRUNE_JOBS_EVERY_S})
     current_app.conf.beat_schedule = schedule
 
 

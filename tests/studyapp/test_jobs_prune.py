@@ -1,0 +1,53 @@
+"""Old finished jobs' files are pruned; running jobs and recent ones are never touched."""
+
+from __future__ import annotations
+
+import json
+import time
+import uuid
+from pathlib import Path
+
+import pytest
+
+from studyapp import jobs, tasks
+
+DAY = 86400.0
+
+
+def _job(root: Path, state: str, age_days: float, now: float) -> str:
+    status = jobs.JobStatus(id=str(uuid.uuid4()), kind="report", study="s", user_id=None, state=state)
+    directory = root / status.id
+    directory.mkdir(parents=True)
+    (directory / "report.html").write_text("<html></html>")
+    (directory / jobs.STATUS_FILE).write_text(json.dumps({**status.to_dict(), "updated_at": now - age_days * DAY}))
+    return status.id
+
+
+def test_only_old_finished_jobs_go(settings, tmp_path: Path):
+    settings.PERSONALAB_JOBS_DIR = str(tmp_path)
+    now = time.time()
+    old_done = _job(tmp_path, "SUCCESS", 40, now)
+    old_failed = _job(tmp_path, "FAILURE", 31, now)
+    recent = _job(tmp_path, "SUCCESS", 2, now)
+    running = _job(tmp_path, "PROGRESS", 90, now)  # a very long pilot is still someone's work
+    assert sorted(jobs.jobs_prune(older_than_s=30 * DAY, now=now)) == sorted([old_done, old_failed])
+    assert {p.name for p in tmp_path.iterdir()} == {recent, running}
+    assert jobs.jobs_prune(older_than_s=30 * DAY, now=now) == []
+
+
+def test_no_jobs_dir_is_nothing_to_do(settings, tmp_path: Path):
+    settings.PERSONALAB_JOBS_DIR = str(tmp_path / "never-created")
+    assert jobs.jobs_prune(older_than_s=DAY) == []
+
+
+@pytest.mark.parametrize(("raw", "days"), [("30", 30.0), ("7", 7.0), ("0", 1.0), ("soon", 30.0)])
+def test_keep_days_from_the_environment(monkeypatch, raw: str, days: float):
+    monkeypatch.setenv("PERSONALAB_JOBS_KEEP_DAYS", raw)
+    assert tasks.jobs_keep_days() == days
+
+
+def test_pruning_is_on_the_beat_schedule():
+    from celery import current_app
+
+    entry = current_app.conf.beat_schedule["prune-old-jobs"]
+    assert entry["task"] == "studyapp.prune_jobs" == tasks.prune_jobs.name
