@@ -8,8 +8,6 @@ from __future__ import annotations
 
 from django.utils.translation import gettext_lazy as _
 
-from studyapp.errors import StudyError
-
 WRONG_SESSION = _("This session does not belong to your link, so nothing was saved.")
 QUESTIONNAIRE_CLOSED = _("This questionnaire is not open at the moment, so nothing was saved.")
 ALREADY_SUBMITTED = _("This questionnaire was already submitted; your answers are safe and cannot change.")
@@ -28,5 +26,9 @@ ALREADY_EXCLUDED = _("This response is already excluded.")
 UNKNOWN_RESPONSE = _("There is no such response.")
 
 
-class QuestionnaireError(StudyError):
-    """A questionnaire write that was refused; nothing was written."""
+class QuestionnaireError(Exception):
+    """A questionnaire write that was refused; nothing was written. ``message`` is what the user reads."""
+
+    def __init__(self, message: str) -> None:
+        super().__init__(message)
+        self.message = message

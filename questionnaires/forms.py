@@ -5,7 +5,8 @@ from __future__ import annotations
 from django import forms
 from django.utils.translation import gettext_lazy as _
 
-from studyapp.participant_services import MAX_AGE, MIN_AGE
+# The ages a participant may enter; the demographics service (studyapp) enforces the same range.
+MIN_AGE, MAX_AGE = 16, 110
 
 GENDER_CHOICES = [
     ("", _("Choose…")),

@@ -1,7 +1,9 @@
 """Questionnaire data: which instruments a study asks, per-study wording, responses, answers, page times.
 
 Rows hold state; ``questionnaires.services`` holds the logic. Nothing here is ever deleted by the
-application: a bad response is marked ``excluded`` with a reason.
+application: a bad response is marked ``excluded`` with a reason. Studies, participants and sessions
+belong to the study app; they are named by string (``"studyapp.Session"``) so this package never
+imports it.
 """
 
 from __future__ import annotations
@@ -10,7 +12,13 @@ from django.conf import settings
 from django.db import models
 
 from questionnaires.instruments import registry
-from studyapp.models import Participant, Session, Study
+
+
+class Language(models.TextChoices):
+    """A language the instruments are worded in, and so a language a study can run in."""
+
+    IT = "it", "Italiano"
+    EN = "en", "English"
 
 
 def instrument_choices() -> list[tuple[str, str]]:
@@ -21,7 +29,7 @@ def instrument_choices() -> list[tuple[str, str]]:
 class StudyInstrument(models.Model):
     """An instrument a study asks after each session, in order (none listed: BFI-10 + open question)."""
 
-    study = models.ForeignKey(Study, on_delete=models.CASCADE, related_name="questionnaire_instruments")
+    study = models.ForeignKey("studyapp.Study", on_delete=models.CASCADE, related_name="questionnaire_instruments")
     instrument = models.CharField(max_length=40, choices=instrument_choices)
     order = models.PositiveSmallIntegerField(default=0)
 
@@ -38,10 +46,10 @@ class StudyInstrument(models.Model):
 class ItemTextOverride(models.Model):
     """A study's own wording for one item, because researchers check it against the validated version."""
 
-    study = models.ForeignKey(Study, on_delete=models.CASCADE, related_name="item_overrides")
+    study = models.ForeignKey("studyapp.Study", on_delete=models.CASCADE, related_name="item_overrides")
     instrument = models.CharField(max_length=40, choices=instrument_choices)
     item_id = models.CharField(max_length=60)
-    language = models.CharField(max_length=2, choices=Study.Language.choices)
+    language = models.CharField(max_length=2, choices=Language.choices)
     text = models.TextField(blank=True, default="", help_text="Likert/open items: the item text.")
     left = models.CharField(max_length=100, blank=True, default="", help_text="Differentials: left anchor.")
     right = models.CharField(max_length=100, blank=True, default="", help_text="Differentials: right anchor.")
@@ -65,7 +73,7 @@ class Response(models.Model):
         DRAFT = "draft", "Draft"
         SUBMITTED = "submitted", "Submitted"
 
-    session = models.ForeignKey(Session, on_delete=models.CASCADE, related_name="questionnaire_responses")
+    session = models.ForeignKey("studyapp.Session", on_delete=models.CASCADE, related_name="questionnaire_responses")
     instrument = models.CharField(max_length=40)
     language = models.CharField(max_length=2)
     seed = models.BigIntegerField(help_text="Seed of the item shuffle; the order below is what it gave.")
@@ -126,9 +134,9 @@ class Answer(models.Model):
 class PageView(models.Model):
     """One showing of a participant page, so the time spent on each page is known."""
 
-    participant = models.ForeignKey(Participant, on_delete=models.CASCADE, related_name="page_views")
+    participant = models.ForeignKey("studyapp.Participant", on_delete=models.CASCADE, related_name="page_views")
     page = models.CharField(max_length=40)
-    session = models.ForeignKey(Session, null=True, blank=True, on_delete=models.CASCADE, related_name="+")
+    session = models.ForeignKey("studyapp.Session", null=True, blank=True, on_delete=models.CASCADE, related_name="+")
     shown_at = models.DateTimeField(auto_now_add=True)
     left_at = models.DateTimeField(null=True, blank=True)
     ms = models.PositiveIntegerField(null=True, blank=True)

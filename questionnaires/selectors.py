@@ -1,4 +1,8 @@
-"""Every read of questionnaire data (participant pages, dashboard, exports). No writes here."""
+"""Every read of questionnaire data (participant pages, dashboard, exports). No writes here.
+
+Studies, participants and sessions are the study app's rows: reached through ForeignKeys and their
+related names, never imported.
+"""
 
 from __future__ import annotations
 
@@ -7,23 +11,24 @@ from dataclasses import dataclass
 from statistics import median
 from typing import Any
 
+from django.db.models import Model
+
 from questionnaires.instruments import DEFAULT_INSTRUMENTS, Instrument, get_instrument
 from questionnaires.models import Answer, ItemTextOverride, PageView, Response, StudyInstrument
-from studyapp.models import Participant, Session, Study
 
 
-def study_instruments(*, study: Study) -> tuple[str, ...]:
+def study_instruments(*, study: Model) -> tuple[str, ...]:
     """The instruments asked after each session, in order (the paper's pair unless the study chose)."""
     chosen = tuple(StudyInstrument.objects.filter(study=study).values_list("instrument", flat=True))
     return chosen or DEFAULT_INSTRUMENTS
 
 
-def study_language(*, study: Study, instrument: Instrument) -> str:
+def study_language(*, study: Model, instrument: Instrument) -> str:
     """The study's language when the instrument has it, else the instrument's first language."""
     return study.language if study.language in instrument.languages else instrument.languages[0]
 
 
-def instrument_texts(*, study: Study, instrument: Instrument, lang: str) -> dict[str, str]:
+def instrument_texts(*, study: Model, instrument: Instrument, lang: str) -> dict[str, str]:
     """Item wording for this study: the data file's text with the study's overrides applied."""
     texts = {it.id: it.wording(lang) for it in instrument.items}
     overrides = ItemTextOverride.objects.filter(study=study, instrument=instrument.id, language=lang)
@@ -40,12 +45,12 @@ def instrument_texts(*, study: Study, instrument: Instrument, lang: str) -> dict
     return texts
 
 
-def response_get(*, session: Session, instrument: str) -> Response | None:
+def response_get(*, session: Model, instrument: str) -> Response | None:
     """The response to ``instrument`` after ``session``, if it was opened."""
     return Response.objects.filter(session=session, instrument=instrument).first()
 
 
-def submitted_instruments(*, session: Session) -> set[str]:
+def submitted_instruments(*, session: Model) -> set[str]:
     """Which instruments of this session are submitted."""
     return set(
         Response.objects.filter(session=session, status=Response.Status.SUBMITTED).values_list(
@@ -60,7 +65,7 @@ def answers_by_item(*, response: Response) -> dict[str, Answer]:
 
 
 def study_median_duration_ms(
-    *, study: Study, instrument: str, exclude: Response | None = None
+    *, study: Model, instrument: str, exclude: Response | None = None
 ) -> tuple[float | None, int]:
     """The median active time of the study's submitted responses to ``instrument``, and how many."""
     qs = Response.objects.filter(
@@ -102,7 +107,7 @@ class ResponseView:
 class SessionView:
     """A session and its questionnaire responses, for the participant detail page."""
 
-    session: Session
+    session: Model
     responses: tuple[ResponseView, ...]
 
 
@@ -123,7 +128,7 @@ def _rows(instrument: Instrument, response: Response) -> tuple[AnswerRow, ...]:
     return tuple(rows)
 
 
-def page_ms(*, participant: Participant, page: str, session: Session | None = None) -> int | None:
+def page_ms(*, participant: Model, page: str, session: Model | None = None) -> int | None:
     """Total measured time on one page (all its showings), or None if never left normally."""
     times = [
         v for v in PageView.objects.filter(participant=participant, page=page, session=session)
@@ -132,7 +137,7 @@ def page_ms(*, participant: Participant, page: str, session: Session | None = No
     return sum(times) if times else None
 
 
-def participant_detail(*, participant: Participant) -> list[SessionView]:
+def participant_detail(*, participant: Model) -> list[SessionView]:
     """Per session in schedule order: each instrument's response, answers, scores and flags."""
     names = study_instruments(study=participant.study)
     views = []
@@ -152,7 +157,7 @@ def participant_detail(*, participant: Participant) -> list[SessionView]:
     return views
 
 
-def participant_flags(*, study: Study) -> dict[int, dict[str, int]]:
+def participant_flags(*, study: Model) -> dict[int, dict[str, int]]:
     """Per participant id: how many responses are submitted, flagged (attention, speed) or excluded."""
     flags: dict[int, dict[str, int]] = {}
     rows = Response.objects.filter(session__participant__study=study).values_list(
@@ -167,7 +172,7 @@ def participant_flags(*, study: Study) -> dict[int, dict[str, int]]:
     return flags
 
 
-def response_rows(*, study: Study, include_pilot: bool = False) -> Iterator[dict[str, Any]]:
+def response_rows(*, study: Model, include_pilot: bool = False) -> Iterator[dict[str, Any]]:
     """One row per answered item of submitted responses (the export's long layout), shown order kept."""
     answers = (
         Answer.objects.filter(response__session__participant__study=study, response__status=Response.Status.SUBMITTED)
@@ -235,34 +240,25 @@ def scale_options(*, instrument: Instrument, lang: str) -> list[tuple[int, str]]
     return [(v, labels[i] if i < len(labels) else "") for i, v in enumerate(points)]
 
 
-def session_by_id(*, session_id: object) -> Session | None:
-    """A session from an id a request carries (None for garbage); ownership is the service's check."""
-    try:
-        pk = int(str(session_id))
-    except ValueError:
-        return None
-    return Session.objects.select_related("participant__study").filter(pk=pk).first()
-
-
 BFI10 = "bfi10"
 OPEN_QUESTION = "open_impression"
 
 
-def score_rows(*, study: Study, include_pilot: bool = False) -> Iterator[dict[str, Any]]:
+def score_rows(*, study: Model, include_pilot: bool = False) -> Iterator[dict[str, Any]]:
     """One row per session with a submitted BFI-10: the report's ``scores_wide`` layout.
 
     ``excluded`` is the researcher's decision (``exclusion_reason`` "manual", the note kept apart);
     attention and speed are flags next to it, so the analysis decides what to do with them.
     """
-    sessions = (
-        Session.objects.filter(participant__study=study, questionnaire_responses__instrument=BFI10,
-                               questionnaire_responses__status=Response.Status.SUBMITTED)
-        .select_related("participant__condition", "personality")
-        .order_by("participant__created_at", "participant__id", "index")
+    submitted_bfi = (  # a session has at most one BFI-10 response, so this is one per session
+        Response.objects.filter(session__participant__study=study, instrument=BFI10,
+                                status=Response.Status.SUBMITTED)
+        .select_related("session__participant__condition", "session__personality")
+        .order_by("session__participant__created_at", "session__participant__id", "session__index")
     )
     if not include_pilot:
-        sessions = sessions.filter(participant__pilot=False)
-    for s in sessions:
+        submitted_bfi = submitted_bfi.filter(session__participant__pilot=False)
+    for s in (r.session for r in submitted_bfi):
         responses = {r.instrument: r for r in s.questionnaire_responses.all()}
         bfi = responses[BFI10]
         open_answer = Answer.objects.filter(response=responses.get(OPEN_QUESTION), item_id=OPEN_QUESTION).first() \

@@ -2,6 +2,8 @@
 
 Keyword-only, typed, atomic. Every input is validated in full before the first write, so a tampered
 request (bad value, unknown or duplicated item, someone else's session) writes nothing at all.
+Participants, sessions and studies are the host's rows; whether a session takes answers, the audit
+log and completing the session are the host's rules (``questionnaires.host``).
 """
 
 from __future__ import annotations
@@ -14,14 +16,14 @@ from datetime import datetime
 from typing import Any
 
 from django.db import IntegrityError, transaction
+from django.db.models import Model
 from django.utils import timezone
 
 from questionnaires import errors, scoring, selectors
 from questionnaires.errors import QuestionnaireError
+from questionnaires.host import host
 from questionnaires.instruments import Instrument, InstrumentError, Item, get_instrument
 from questionnaires.models import Answer, PageView, Response
-from studyapp import services as study_services
-from studyapp.models import Participant, Session
 
 # A response is "far below the study's median" under this fraction of it, once enough responses exist.
 SPEED_FRACTION = 0.5
@@ -48,7 +50,7 @@ class SubmitResult:
     session_completed: bool
 
 
-def _seed(session: Session, instrument: str) -> int:
+def _seed(session: Model, instrument: str) -> int:
     """A stable per-response shuffle seed from the session's seed (independent of Python's hash)."""
     digest = hashlib.sha256(f"{session.seed}|{session.pk}|{instrument}".encode()).digest()
     return int.from_bytes(digest[:8], "big") >> 1
@@ -62,7 +64,7 @@ def shuffled_order(instrument: Instrument, seed: int) -> list[str]:
     return order
 
 
-def _instrument_for(session: Session, name: str) -> Instrument:
+def _instrument_for(session: Model, name: str) -> Instrument:
     if name not in selectors.study_instruments(study=session.participant.study):
         raise QuestionnaireError(errors.INSTRUMENT_NOT_ASKED.format(instrument=name))
     try:
@@ -71,25 +73,26 @@ def _instrument_for(session: Session, name: str) -> Instrument:
         raise QuestionnaireError(errors.INSTRUMENT_NOT_ASKED.format(instrument=name)) from exc
 
 
-def _locked_session(session: Session) -> Session:
+def _locked_session(session: Model) -> Model:
     """Lock only the session row: autosaves of different participants never wait on each other."""
-    return Session.objects.select_for_update(of=("self",)).select_related("participant__study").get(pk=session.pk)
+    sessions = type(session)._default_manager
+    return sessions.select_for_update(of=("self",)).select_related("participant__study").get(pk=session.pk)
 
 
-def _check_owner(participant: Participant, session: Session) -> None:
+def _check_owner(participant: Model, session: Model) -> None:
     if session.participant_id != participant.pk:
         raise QuestionnaireError(errors.WRONG_SESSION)
 
 
 @transaction.atomic
-def response_open(*, participant: Participant, session: Session, instrument: str) -> Response:
+def response_open(*, participant: Model, session: Model, instrument: str) -> Response:
     """The response the participant is shown, created once: seed, shuffled order and wording stored."""
     _check_owner(participant, session)
     inst = _instrument_for(session, instrument)
     existing = selectors.response_get(session=session, instrument=instrument)
     if existing is not None:
         return existing
-    if session.status != Session.Status.QUESTIONNAIRE:
+    if not host().questionnaire_open(session):
         raise QuestionnaireError(errors.QUESTIONNAIRE_CLOSED)
     study = session.participant.study
     lang = selectors.study_language(study=study, instrument=inst)
@@ -165,7 +168,7 @@ def _server_ms(response: Response, now: datetime) -> int:
 
 @transaction.atomic
 def answers_save(
-    *, participant: Participant, session: Session, instrument: str, answers: Sequence[AnswerInput]
+    *, participant: Model, session: Model, instrument: str, answers: Sequence[AnswerInput]
 ) -> list[Answer]:
     """Save draft answers the moment they are given; all are checked before any is written."""
     session = _locked_session(session)
@@ -175,7 +178,7 @@ def answers_save(
     response = selectors.response_get(session=session, instrument=instrument)
     if response is not None and response.status == Response.Status.SUBMITTED:
         raise QuestionnaireError(errors.ALREADY_SUBMITTED)
-    if session.status != Session.Status.QUESTIONNAIRE:
+    if not host().questionnaire_open(session):
         raise QuestionnaireError(errors.QUESTIONNAIRE_CLOSED)
     if response is None:
         response = response_open(participant=participant, session=session, instrument=instrument)
@@ -203,7 +206,7 @@ def answers_save(
 
 
 def answer_save(
-    *, participant: Participant, session: Session, instrument: str, item_id: str, value: object,
+    *, participant: Model, session: Model, instrument: str, item_id: str, value: object,
     ms_on_item: object = None,
 ) -> Answer:
     """Save one draft answer (the autosave of one click)."""
@@ -214,7 +217,7 @@ def answer_save(
 
 
 def response_submit(
-    *, participant: Participant, session: Session, instrument: str,
+    *, participant: Model, session: Model, instrument: str,
     answers: Sequence[AnswerInput] = (), page_view_id: int | None = None,
 ) -> SubmitResult:
     """Submit a response exactly once; answers sent along are saved first as drafts.
@@ -232,14 +235,14 @@ def response_submit(
     return _finalize(participant=participant, session=session, instrument=instrument, page_view_id=page_view_id)
 
 
-def _is_submitted(session: Session, instrument: str) -> bool:
+def _is_submitted(session: Model, instrument: str) -> bool:
     return Response.objects.filter(
         session=session, instrument=instrument, status=Response.Status.SUBMITTED
     ).exists()
 
 
 @transaction.atomic
-def _finalize(*, participant: Participant, session: Session, instrument: str, page_view_id: int | None) -> SubmitResult:
+def _finalize(*, participant: Model, session: Model, instrument: str, page_view_id: int | None) -> SubmitResult:
     session = _locked_session(session)
     _check_owner(participant, session)
     inst = _instrument_for(session, instrument)
@@ -248,7 +251,7 @@ def _finalize(*, participant: Participant, session: Session, instrument: str, pa
         response = Response.objects.select_for_update().get(pk=response.pk)
         if response.status == Response.Status.SUBMITTED:
             return SubmitResult(response=response, created=False, session_completed=False)
-    if session.status != Session.Status.QUESTIONNAIRE:
+    if not host().questionnaire_open(session):
         raise QuestionnaireError(errors.QUESTIONNAIRE_CLOSED)
     if response is None:
         response = response_open(participant=participant, session=session, instrument=instrument)
@@ -281,7 +284,7 @@ def _finalize(*, participant: Participant, session: Session, instrument: str, pa
     response.submitted_at = timezone.now()
     response.save()
     code = session.participant.code
-    study_services.audit_record(
+    host().audit(
         actor=f"participant:{code}", action="response_submit", study=study,
         target=f"{code}/{session.index}/{instrument}",
         details={"attention_ok": response.attention_ok, "speed_flag": response.speed_flag},
@@ -290,7 +293,7 @@ def _finalize(*, participant: Participant, session: Session, instrument: str, pa
     done = selectors.submitted_instruments(session=session) | {instrument}
     completed = all(name in done for name in selectors.study_instruments(study=study))
     if completed:
-        study_services.session_complete(session=session)
+        host().all_submitted(session)
     return SubmitResult(response=response, created=True, session_completed=completed)
 
 
@@ -313,7 +316,7 @@ def response_exclude(*, response: Response, reason: str, actor: Any) -> Response
     response.excluded_by = actor if getattr(actor, "is_authenticated", False) else None
     response.save(update_fields=["excluded", "exclusion_reason", "excluded_at", "excluded_by"])
     p = response.session.participant
-    study_services.audit_record(
+    host().audit(
         actor=actor, action="response_exclude", study=p.study,
         target=f"{p.code}/{response.session.index}/{response.instrument}", details={"reason": reason},
     )
@@ -342,12 +345,12 @@ def speed_flags_refresh(*, study: Any, instrument: str = "bfi10") -> int:
     return changed
 
 
-def page_shown(*, participant: Participant, page: str, session: Session | None = None) -> PageView:
+def page_shown(*, participant: Model, page: str, session: Model | None = None) -> PageView:
     """Record that a page was shown (only after consent: nothing is recorded before it)."""
     return PageView.objects.create(participant=participant, page=page, session=session)
 
 
-def page_left(*, participant: Participant, view_id: object) -> PageView | None:
+def page_left(*, participant: Model, view_id: object) -> PageView | None:
     """Close a page showing with its duration; unknown, foreign or already closed ids are ignored."""
     try:
         pk = int(str(view_id))

@@ -23,5 +23,9 @@ class StudyappConfig(AppConfig):
     default_auto_field = "django.db.models.BigAutoField"
 
     def ready(self) -> None:
-        """Roles are data the app relies on; a flush (TransactionTestCase) must not lose them."""
+        """Roles are data the app relies on (a flush must not lose them); questionnaires need our session rules."""
+        from questionnaires import host
+        from studyapp.questionnaire_host import StudyQuestionnaireHost
+
         post_migrate.connect(ensure_roles, sender=self, dispatch_uid="studyapp.ensure_roles")
+        host.register(StudyQuestionnaireHost())

@@ -8,6 +8,8 @@ from django.conf import settings
 from django.core.validators import MaxValueValidator, MinValueValidator
 from django.db import models
 
+from questionnaires.models import Language as InstrumentLanguage
+
 WEIGHT_VALIDATORS = [MinValueValidator(-1.0), MaxValueValidator(1.0)]
 
 
@@ -24,9 +26,8 @@ class Study(models.Model):
         OPEN = "open", "Open"
         CLOSED = "closed", "Closed"
 
-    class Language(models.TextChoices):
-        IT = "it", "Italiano"
-        EN = "en", "English"
+    # One list: a study runs in a language its questionnaires are worded in.
+    Language = InstrumentLanguage
 
     name = models.CharField(max_length=200)
     slug = models.SlugField(max_length=80, unique=True)

@@ -6,6 +6,7 @@ from django.db import transaction
 from django.utils import timezone
 from django.utils.translation import gettext_lazy as _
 
+from questionnaires.forms import MAX_AGE, MIN_AGE
 from studyapp.errors import StudyError
 from studyapp.models import Participant
 from studyapp.services import audit_record
@@ -14,7 +15,6 @@ CONSENT_ALREADY_DECLINED = _("You declined to take part, so this link can no lon
 CONSENT_ALREADY_GIVEN = _("You have already given your consent.")
 CONSENT_REQUIRED = _("Please give your consent first.")
 AGE_OUT_OF_RANGE = _("Please enter your age in years, from {low} to {high}.")
-MIN_AGE, MAX_AGE = 16, 110
 
 
 def _actor(participant: Participant) -> str:

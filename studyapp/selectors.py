@@ -92,6 +92,15 @@ def participant_by_token(*, token: str) -> Participant | None:
     return Participant.objects.select_related("study", "condition").filter(token=token).first()
 
 
+def session_by_id(*, session_id: object) -> Session | None:
+    """A session from an id a request carries (None for garbage); ownership is the service's check."""
+    try:
+        pk = int(str(session_id))
+    except ValueError:
+        return None
+    return Session.objects.select_related("participant__study").filter(pk=pk).first()
+
+
 def schedule_rows(*, study: Study, include_pilot: bool = False) -> Iterator[dict[str, object]]:
     """One row per enrolled participant's session, in the ``export_schedule`` CSV layout."""
     sessions = (

@@ -3,17 +3,17 @@
 from __future__ import annotations
 
 from django import template
+from django.db.models import Model
 from django.utils.html import format_html, format_html_join
 from django.utils.safestring import SafeString
 
 from questionnaires.models import Response
-from studyapp.models import Participant
 
 register = template.Library()
 
 
 @register.simple_tag
-def questionnaire_flags(participant: Participant) -> SafeString:
+def questionnaire_flags(participant: Model) -> SafeString:
     """Submitted count plus attention / speed / exclusion tags, so flags are visible in any list."""
     rows = list(Response.objects.filter(session__participant=participant).values_list(
         "status", "attention_ok", "speed_flag", "excluded"))

@@ -261,7 +261,7 @@ def answer(request: HttpRequest, participant: Participant) -> JsonResponse:
         inputs = _answer_inputs(data)
     except (ValueError, UnicodeDecodeError):
         return JsonResponse({"ok": False, "error": str(BAD_REQUEST_BODY)}, status=400)
-    session = q_selectors.session_by_id(session_id=data.get("session"))
+    session = selectors.session_by_id(session_id=data.get("session"))
     try:
         if session is None:  # garbage or unknown id: same answer as someone else's session
             raise QuestionnaireError(str(q_errors.WRONG_SESSION))

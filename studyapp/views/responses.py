@@ -9,6 +9,7 @@ from django.views.decorators.http import require_POST
 
 from questionnaires import selectors as q_selectors
 from questionnaires import services as q_services
+from questionnaires.errors import QuestionnaireError
 from questionnaires.forms import ExcludeForm
 from questionnaires.models import Response
 from studyapp import roles, services
@@ -60,7 +61,7 @@ def response_exclude(request: HttpRequest, slug: str, code: str, response_id: in
     reason = form.cleaned_data["reason"] if form.is_valid() else ""
     try:
         q_services.response_exclude(response=response, reason=reason, actor=request.user)
-    except StudyError as exc:
+    except QuestionnaireError as exc:
         messages.error(request, exc.message)
     else:
         messages.success(request, RESPONSE_EXCLUDED.format(reason=reason))

@@ -8,6 +8,7 @@ from typing import Any
 from django.conf import settings
 from django.core.management.base import BaseCommand, CommandError, CommandParser
 
+from questionnaires.errors import QuestionnaireError
 from studyapp import selectors, services
 from studyapp.errors import StudyError
 from studyapp.pilot.bot import BotProfile
@@ -59,7 +60,7 @@ class Command(BaseCommand):
             result = simulate_study(study=obj, participants=participants, seed=seed, workers=workers,
                                     profile=profile, report_dir=out,
                                     progress=lambda f, msg: self.stdout.write(f"[{f:4.0%}] {msg}"))
-        except (ValueError, StudyError) as exc:
+        except (ValueError, StudyError, QuestionnaireError) as exc:
             raise CommandError(getattr(exc, "message", str(exc))) from exc
         finally:
             stack.stop()  # only what this command started (nothing when `make run` is up)
