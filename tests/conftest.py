@@ -7,14 +7,12 @@ daphne as subprocesses on a private var/ (migrated SQLite file) — once per tes
 from __future__ import annotations
 
 import os
-import socket
-import subprocess
-import sys
 from collections.abc import Iterator
-from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
+
+from tests.stacks import LiveStack, private_stack
 
 
 @pytest.fixture
@@ -55,62 +53,11 @@ def paper_study(db):
     return services.study_create(name="Paper", slug="paper", seed=7, status=Study.Status.OPEN)
 
 
-ROOT = Path(__file__).resolve().parents[1]
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-@dataclass
-class LiveStack:
-    """Handles the tests need: where things are, and how to run a manage.py command there."""
-
-    var: Path
-    env: dict[str, str]
-    port: int
-    stack: object
-
-    @property
-    def base_url(self) -> str:
-        return f"http://127.0.0.1:{self.port}"
-
-    @property
-    def socket_path(self) -> Path:
-        return self.var / "redis.sock"
-
-    def manage(self, *args: str, timeout: float = 300) -> subprocess.CompletedProcess[str]:
-        proc = subprocess.run([sys.executable, "manage.py", *args], cwd=ROOT, env=self.env,
-                              capture_output=True, text=True, timeout=timeout)
-        assert proc.returncode == 0, proc.stderr[-3000:]
-        return proc
-
-
 @pytest.fixture(scope="session")
 def live_stack(tmp_path_factory) -> Iterator[LiveStack]:
     """Migrated SQLite file + trained generator + bundled Redis + a worker + daphne, as ``make run`` starts them."""
-    var = tmp_path_factory.mktemp("stackvar")
-    env = {k: v for k, v in os.environ.items() if k not in ("DATABASE_URL", "REDIS_URL")}
-    env.update(PERSONALAB_VAR_DIR=str(var), PYTHONPATH=str(ROOT), DJANGO_SETTINGS_MODULE="studyapp.settings",
-               CELERY_CONCURRENCY="2")
-    from studyapp.stack import Stack
-
-    stack = Stack(env=env, log_dir=var / "logs")
-    port = free_port()
-    live = LiveStack(var=var, env=env, port=port, stack=stack)
-    live.manage("migrate", "--verbosity", "0")
-    # A real fine-tuned Personality Generator (quick settings) in the stack's own var/, so the worker's
-    # sessions use the model, not the rule-based fallback.
-    live.manage("train_generator", "--quick", timeout=900)
-    try:
-        stack.start_redis()
-        stack.start_worker()
-        stack.start_daphne(port=port)
+    with private_stack(tmp_path_factory.mktemp("stackvar"), train_generator=True) as live:
         yield live
-    finally:
-        stack.stop()
 
 
 @pytest.fixture(scope="session")

@@ -12,73 +12,31 @@ import asyncio
 import json
 import os
 import signal
-import subprocess
-import sys
 import time
-from pathlib import Path
+from collections.abc import Iterator
 
 import httpx
 import pytest
 import websockets
 
+from tests.stacks import LiveStack, private_stack
+
 pytestmark = pytest.mark.integration
 
-ROOT = Path(__file__).resolve().parents[2]
 GAME_TIMEOUT_S = 240
 
 
-def _free_port() -> int:
-    import socket
-
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-class Live:
-    """The stack plus helpers to run Django code against its database."""
-
-    def __init__(self, var: Path, env: dict[str, str], port: int, stack: object) -> None:
-        self.var, self.env, self.port, self.stack = var, env, port, stack
-
-    @property
-    def base_url(self) -> str:
-        return f"http://127.0.0.1:{self.port}"
-
-    def py(self, code: str, timeout: float = 120) -> object:
-        """Run Django code in the stack's environment; the code sets ``out`` (JSON-printed)."""
-        script = ("import django, json; django.setup()\n" + code + "\nprint('@@' + json.dumps(out))")
-        proc = subprocess.run([sys.executable, "-c", script], cwd=ROOT, env=self.env, capture_output=True,
-                              text=True, timeout=timeout)
-        assert proc.returncode == 0, proc.stderr[-3000:]
-        line = [x for x in proc.stdout.splitlines() if x.startswith("@@")][-1]
-        return json.loads(line[2:])
-
-    def worker(self) -> subprocess.Popen:
-        return [p for name, p in self.stack.procs if name.startswith("worker")][-1]
-
-
 @pytest.fixture(scope="module")
-def live(tmp_path_factory):
+def live(tmp_path_factory) -> Iterator[LiveStack]:
     var = tmp_path_factory.mktemp("livevar")
-    env = {k: v for k, v in os.environ.items() if k not in ("DATABASE_URL", "REDIS_URL")}
-    env.update(PERSONALAB_VAR_DIR=str(var), PYTHONPATH=str(ROOT), DJANGO_SETTINGS_MODULE="studyapp.settings",
-               CELERY_CONCURRENCY="2", PERSONALAB_EMBODIMENT="text", PERSONALAB_HEARTBEAT_S="1",
-               PERSONALAB_STALE_S="4", PERSONALAB_VIEWER="1")
     old = os.environ.get("PERSONALAB_VAR_DIR")
     os.environ["PERSONALAB_VAR_DIR"] = str(var)
-    from studyapp.stack import Stack
-
-    stack = Stack(env=env, log_dir=var / "logs")
-    port = _free_port()
-    subprocess.run([sys.executable, "manage.py", "migrate", "--verbosity", "0"], cwd=ROOT, env=env, check=True)
     try:
-        stack.start_redis()
-        stack.start_worker(beat=True)
-        stack.start_daphne(port=port)
-        yield Live(var, env, port, stack)
+        with private_stack(var, beat=True, env={
+                "PERSONALAB_EMBODIMENT": "text", "PERSONALAB_HEARTBEAT_S": "1", "PERSONALAB_STALE_S": "4",
+                "PERSONALAB_VIEWER": "1"}) as stack:
+            yield stack
     finally:
-        stack.stop()
         if old is None:
             os.environ.pop("PERSONALAB_VAR_DIR", None)
         else:
@@ -111,11 +69,11 @@ out = {{"status": s.status, "attempt": s.attempt, "seed": s.seed, "worker": s.wo
 """
 
 
-def enroll(live: Live, slug: str) -> dict:
+def enroll(live: LiveStack, slug: str) -> dict:
     return live.py(ENROLL.format(slug=slug))
 
 
-def stored(live: Live, session_id: int) -> dict:
+def stored(live: LiveStack, session_id: int) -> dict:
     return live.py(EVENTS.format(sid=session_id))
 
 
@@ -132,7 +90,7 @@ async def _recv(ws, timeout: float = 60) -> dict:
     return json.loads(await asyncio.wait_for(ws.recv(), timeout=timeout))
 
 
-async def play(live: Live, token: str, *, start: bool = True, stop_after_turns: int | None = None,
+async def play(live: LiveStack, token: str, *, start: bool = True, stop_after_turns: int | None = None,
                drop_after_turns: int | None = None, attempt: int = 1) -> dict:
     """Play through the websocket; returns what the browser saw."""
     url = f"ws://127.0.0.1:{live.port}/ws/p/{token}/session/"
@@ -245,7 +203,7 @@ def test_viewer_proxy_serves_the_right_token_only(live):
     asyncio.run(scenario())
 
 
-def _restart_worker(live: Live) -> None:
+def _restart_worker(live: LiveStack) -> None:
     proc = live.worker()
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait(timeout=30)
