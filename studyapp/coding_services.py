@@ -24,6 +24,8 @@ DUPLICATE_CODE = "The codebook already has the code {code!r}."
 OPPOSITE_IS_SELF = "A code cannot be its own opposite ({code!r})."
 WRONG_STUDY = "Code {code!r} belongs to another study than this session."
 NO_OPEN_ANSWER = "Session {session} has no submitted open answer to code."
+CODE_IN_USE = ("Code {code!r} is given to {n} answer(s); take it back from them first, so no coding is lost "
+               "by accident.")
 
 
 def _clean_code(code: str) -> str:
@@ -87,6 +89,20 @@ def code_update(
     audit_record(actor=actor, study=entry.study, action="code_update", target=entry.code,
                  details={"label": entry.label, "category": entry.category, "opposite": opposite or ""})
     return entry
+
+
+@transaction.atomic
+def code_delete(*, entry: CodebookEntry, actor: Any = None) -> None:
+    """Remove a code nobody gave (a typo, a dropped theme); its opposite is unlinked, not removed."""
+    entry = CodebookEntry.objects.select_for_update().get(pk=entry.pk)
+    given = CodeAssignment.objects.filter(code=entry).count()
+    if given:
+        raise StudyError(CODE_IN_USE.format(code=entry.code, n=given))
+    CodebookEntry.objects.filter(opposite=entry).update(opposite=None)
+    audit_record(actor=actor, study=entry.study, action="code_delete", target=entry.code,
+                 details={"label": entry.label, "category": entry.category,
+                          "opposite": entry.opposite.code if entry.opposite else ""})
+    entry.delete()
 
 
 def _open_text(session: Session) -> str | None:

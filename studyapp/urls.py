@@ -33,6 +33,7 @@ dashboard_patterns = (
         path("studies/<slug:slug>/data/jobs/<uuid:job_id>/files/<str:name>", data.job_file, name="job_file"),
         path("studies/<slug:slug>/coding/", coding.coding, name="coding"),
         path("studies/<slug:slug>/coding/codes/", coding.code_save, name="code_save"),
+        path("studies/<slug:slug>/coding/codes/delete/", coding.code_delete, name="code_delete"),
         path("studies/<slug:slug>/coding/assign/", coding.code_assign, name="code_assign"),
         path("studies/<slug:slug>/coding/unassign/", coding.code_unassign, name="code_unassign"),
         path("studies/<slug:slug>/audit/", audit.audit_log, name="audit_log"),

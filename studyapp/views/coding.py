@@ -17,6 +17,8 @@ from studyapp.models import CodebookEntry, Session, Study
 from studyapp.views.common import study_or_404
 
 BAD_FORM = "The form was incomplete."
+NO_SUCH_CODE = "There is no such code in this study's codebook."
+CODE_DELETED = "Code {code!r} removed from the codebook."
 
 
 
@@ -62,6 +64,25 @@ def code_save(request: HttpRequest, slug: str) -> HttpResponse:
         else:
             coding_services.code_update(entry=existing, label=data["label"], category=data["category"],
                                         opposite=data["opposite"], actor=request.user)
+    except StudyError as exc:
+        messages.error(request, exc.message)
+    return _back(study, request)
+
+
+@require_POST
+@roles.role_required(roles.can_design)
+def code_delete(request: HttpRequest, slug: str) -> HttpResponse:
+    """Remove a code that was never given (one that was is refused, with what to do)."""
+    study = study_or_404(slug)
+    form = CodeForm(request.POST)
+    entry = (coding_selectors.code_of_study(study=study, code=form.cleaned_data["code"].strip().lower())
+             if form.is_valid() and form.cleaned_data["code"] else None)
+    if entry is None:
+        messages.error(request, NO_SUCH_CODE)
+        return _back(study, request)
+    try:
+        coding_services.code_delete(entry=entry, actor=request.user)
+        messages.success(request, CODE_DELETED.format(code=entry.code))
     except StudyError as exc:
         messages.error(request, exc.message)
     return _back(study, request)

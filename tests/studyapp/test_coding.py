@@ -146,3 +146,26 @@ def test_assign_and_next_in_one_by_one_mode(study, researcher, client):
                             "advance": "1"})
     assert "i=4" in response["Location"] and "blind=1" in response["Location"]
     assert CodeAssignment.objects.get().session_id == session_id
+
+
+def test_only_a_code_nobody_was_given_can_be_removed(study, researcher, observer, client):
+    slow = coding_services.code_create(study=study, code="slow", opposite="fast", actor=researcher)
+    coding_services.code_assign(session=_session("P001", 1), entry=slow, coder=researcher)
+    url = reverse("dashboard:code_delete", args=[study.slug])
+    client.force_login(observer)
+    assert client.post(url, {"code": "fast"}).status_code == 403
+    client.force_login(researcher)
+    page = client.post(url, {"code": "slow"}, follow=True).content.decode()
+    assert "given to 1 answer(s)" in page and CodebookEntry.objects.filter(code="slow").exists()
+    page = client.post(url, {"code": "fast", "mode": "one", "i": "3"}, follow=True).content.decode()
+    assert "removed from the codebook" in page and not CodebookEntry.objects.filter(code="fast").exists()
+    slow.refresh_from_db()
+    assert slow.opposite is None  # unlinked, not removed
+    assert "no such code" in client.post(url, {"code": "fast"}, follow=True).content.decode()
+    assert "no such code" in client.post(url, {"code": "<script>"}, follow=True).content.decode()
+    entry = AuditEntry.objects.get(action="code_delete")
+    assert entry.target == "fast" and entry.details["opposite"] == "slow"
+    coding_services.code_create(study=study, code="unused", actor=researcher)
+    body = _page(client, study).content.decode()
+    delete_forms = body.count(f'action="{url}"')
+    assert delete_forms == 1  # "unused" may go; "slow" is given, so it has no Remove button
