@@ -23,6 +23,8 @@ NO_ANSWERS = _("The request contained no answer, so nothing was saved.")
 INCOMPLETE = _("Please answer every question (still unanswered: {positions}).")
 EXCLUSION_REASON_REQUIRED = _("Give a reason for excluding this response.")
 ALREADY_EXCLUDED = _("This response is already excluded.")
+RESTORE_REASON_REQUIRED = _("Give a reason for counting this response again.")
+NOT_EXCLUDED = _("This response is not excluded, so there is nothing to restore.")
 UNKNOWN_RESPONSE = _("There is no such response.")
 
 

@@ -324,6 +324,32 @@ def response_exclude(*, response: Response, reason: str, actor: Any) -> Response
 
 
 @transaction.atomic
+def response_restore(*, response: Response, reason: str, actor: Any) -> Response:
+    """Undo an exclusion (a mistake, a decision revised): the response counts again. The audit log
+    keeps both the exclusion and the restore with their reasons, so the history is never lost."""
+    reason = (reason or "").strip()
+    if not reason:
+        raise QuestionnaireError(errors.RESTORE_REASON_REQUIRED)
+    response = (
+        Response.objects.select_for_update(of=("self",))
+        .select_related("session__participant__study")
+        .get(pk=response.pk)
+    )
+    if not response.excluded:
+        raise QuestionnaireError(errors.NOT_EXCLUDED)
+    was = response.exclusion_reason
+    response.excluded, response.exclusion_reason, response.excluded_at, response.excluded_by = False, "", None, None
+    response.save(update_fields=["excluded", "exclusion_reason", "excluded_at", "excluded_by"])
+    p = response.session.participant
+    host().audit(
+        actor=actor, action="response_restore", study=p.study,
+        target=f"{p.code}/{response.session.index}/{response.instrument}",
+        details={"reason": reason, "was_excluded_for": was},
+    )
+    return response
+
+
+@transaction.atomic
 def speed_flags_refresh(*, study: Any, instrument: str = "bfi10") -> int:
     """Re-judge every submitted response against today's study median (early ones had none).
 

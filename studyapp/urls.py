@@ -23,6 +23,8 @@ dashboard_patterns = (
              name="participant_detail"),
         path("studies/<slug:slug>/participants/<str:code>/responses/<int:response_id>/exclude/",
              responses.response_exclude, name="response_exclude"),
+        path("studies/<slug:slug>/participants/<str:code>/responses/<int:response_id>/restore/",
+             responses.response_restore, name="response_restore"),
         path("studies/<slug:slug>/participants/<str:code>/sessions/<int:index>/game-done/",
              responses.session_game_done, name="session_game_done"),
         path("studies/<slug:slug>/data/", data.data_page, name="data"),

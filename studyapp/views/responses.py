@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from django.contrib import messages
 from django.http import Http404, HttpRequest, HttpResponse
 from django.shortcuts import redirect, render
@@ -19,6 +21,7 @@ from studyapp.views.common import study_or_404
 
 GAME_MARKED_DONE = "Session {index}: game marked done; the participant now sees the questionnaire."
 RESPONSE_EXCLUDED = "Response excluded: {reason}"
+RESPONSE_RESTORED = "Response counts again: {reason}"
 
 
 
@@ -48,10 +51,9 @@ def participant_detail(request: HttpRequest, slug: str, code: str) -> HttpRespon
     )
 
 
-@require_POST
-@roles.role_required(roles.can_design)
-def response_exclude(request: HttpRequest, slug: str, code: str, response_id: int) -> HttpResponse:
-    """Exclude one response from the analysis, with a reason (researchers only; kept, never deleted)."""
+def _exclusion_change(request: HttpRequest, slug: str, code: str, response_id: int,
+                      change: Callable[..., Response], done: str) -> HttpResponse:
+    """Exclude or restore one of this participant's responses, with a reason; back to the detail page."""
     study = study_or_404(slug)
     participant = _participant(study, code)
     response = Response.objects.filter(pk=response_id, session__participant=participant).first()
@@ -60,12 +62,26 @@ def response_exclude(request: HttpRequest, slug: str, code: str, response_id: in
     form = ExcludeForm(request.POST)
     reason = form.cleaned_data["reason"] if form.is_valid() else ""
     try:
-        q_services.response_exclude(response=response, reason=reason, actor=request.user)
+        change(response=response, reason=reason, actor=request.user)
     except QuestionnaireError as exc:
         messages.error(request, exc.message)
     else:
-        messages.success(request, RESPONSE_EXCLUDED.format(reason=reason))
+        messages.success(request, done.format(reason=reason))
     return redirect("dashboard:participant_detail", slug=slug, code=code)
+
+
+@require_POST
+@roles.role_required(roles.can_design)
+def response_exclude(request: HttpRequest, slug: str, code: str, response_id: int) -> HttpResponse:
+    """Exclude one response from the analysis, with a reason (researchers only; kept, never deleted)."""
+    return _exclusion_change(request, slug, code, response_id, q_services.response_exclude, RESPONSE_EXCLUDED)
+
+
+@require_POST
+@roles.role_required(roles.can_design)
+def response_restore(request: HttpRequest, slug: str, code: str, response_id: int) -> HttpResponse:
+    """Count an excluded response again, with a reason (the exclusion stays in the audit log)."""
+    return _exclusion_change(request, slug, code, response_id, q_services.response_restore, RESPONSE_RESTORED)
 
 
 @require_POST

@@ -223,6 +223,24 @@ def test_exclude_keeps_the_response(study, enroll, researcher):
     assert AuditEntry.objects.filter(action="response_exclude").count() == 1
 
 
+def test_an_exclusion_can_be_undone_and_both_stay_in_the_audit_log(study, enroll, researcher):
+    p = enroll(study)
+    r = submit_bfi(p, p.sessions.get(index=1)).response
+    with pytest.raises(QuestionnaireError) as exc:
+        services.response_restore(response=r, reason="mistake", actor=researcher)
+    assert exc.value.message == str(errors.NOT_EXCLUDED)
+    r = services.response_exclude(response=r, reason="wrong participant", actor=researcher)
+    with pytest.raises(QuestionnaireError) as exc:
+        services.response_restore(response=r, reason=" ", actor=researcher)
+    assert exc.value.message == str(errors.RESTORE_REASON_REQUIRED)
+    assert Response.objects.get(pk=r.pk).excluded  # a refused restore writes nothing
+    r = services.response_restore(response=r, reason="it was the right participant", actor=researcher)
+    assert not r.excluded and r.exclusion_reason == "" and r.excluded_by is None and r.answers.count() == 11
+    restore = AuditEntry.objects.get(action="response_restore")
+    assert restore.details == {"reason": "it was the right participant", "was_excluded_for": "wrong participant"}
+    assert AuditEntry.objects.filter(action="response_exclude").count() == 1
+
+
 def test_item_text_override_is_shown_and_stored(make_study, enroll):
     study = make_study(slug="ov", language="it")
     ItemTextOverride.objects.create(study=study, instrument="bfi10", item_id="bfi10_1", language="it",

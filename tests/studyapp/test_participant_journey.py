@@ -355,7 +355,13 @@ def test_dashboard_shows_answers_scores_flags_and_excludes(staff):
     response.refresh_from_db()
     assert response.excluded and response.exclusion_reason == "failed attention"
     html = timed(staff["researcher"].get, detail).content.decode()
-    assert "excluded: failed attention" in html
+    assert "excluded: failed attention" in html and "Restore" in html
+    restore = reverse("dashboard:response_restore", args=[study.slug, p.code, response.pk])
+    assert timed(staff["observer"].post, restore, {"reason": "x"}).status_code == 403
+    timed(staff["researcher"].post, restore, {"reason": "misread the flag"})
+    assert not Response.objects.get(pk=response.pk).excluded
+    assert "Count it again" not in timed(staff["researcher"].get, detail).content.decode()
+    timed(staff["researcher"].post, exclude, {"reason": "failed attention"})
     assert timed(staff["observer"].post, reverse("dashboard:session_game_done",
                                                  args=[study.slug, p.code, 2])).status_code == 403
     listing = timed(staff["observer"].get, reverse("dashboard:participant_list", args=[study.slug]))
