@@ -297,17 +297,23 @@ def _finalize(*, participant: Model, session: Model, instrument: str, page_view_
     return SubmitResult(response=response, created=True, session_completed=completed)
 
 
-@transaction.atomic
-def response_exclude(*, response: Response, reason: str, actor: Any) -> Response:
-    """Mark a response excluded from analysis, with a reason; it is kept, never deleted."""
+def _locked_with_reason(response: Response, reason: str, missing: str) -> tuple[Response, str]:
+    """An exclusion decision needs a reason, and the row locked while it is taken."""
     reason = (reason or "").strip()
     if not reason:
-        raise QuestionnaireError(errors.EXCLUSION_REASON_REQUIRED)
-    response = (
+        raise QuestionnaireError(missing)
+    locked = (
         Response.objects.select_for_update(of=("self",))
         .select_related("session__participant__study")
         .get(pk=response.pk)
     )
+    return locked, reason
+
+
+@transaction.atomic
+def response_exclude(*, response: Response, reason: str, actor: Any) -> Response:
+    """Mark a response excluded from analysis, with a reason; it is kept, never deleted."""
+    response, reason = _locked_with_reason(response, reason, errors.EXCLUSION_REASON_REQUIRED)
     if response.excluded:
         raise QuestionnaireError(errors.ALREADY_EXCLUDED)
     response.excluded = True
@@ -327,14 +333,7 @@ def response_exclude(*, response: Response, reason: str, actor: Any) -> Response
 def response_restore(*, response: Response, reason: str, actor: Any) -> Response:
     """Undo an exclusion (a mistake, a decision revised): the response counts again. The audit log
     keeps both the exclusion and the restore with their reasons, so the history is never lost."""
-    reason = (reason or "").strip()
-    if not reason:
-        raise QuestionnaireError(errors.RESTORE_REASON_REQUIRED)
-    response = (
-        Response.objects.select_for_update(of=("self",))
-        .select_related("session__participant__study")
-        .get(pk=response.pk)
-    )
+    response, reason = _locked_with_reason(response, reason, errors.RESTORE_REASON_REQUIRED)
     if not response.excluded:
         raise QuestionnaireError(errors.NOT_EXCLUDED)
     was = response.exclusion_reason
