@@ -23,7 +23,7 @@ from questionnaires import errors, scoring, selectors
 from questionnaires.errors import QuestionnaireError
 from questionnaires.host import host
 from questionnaires.instruments import Instrument, InstrumentError, Item, get_instrument
-from questionnaires.models import Answer, PageView, Response
+from questionnaires.models import Answer, PageView, Response, StudyInstrument
 
 # A response is "far below the study's median" under this fraction of it, once enough responses exist.
 SPEED_FRACTION = 0.5
@@ -295,6 +295,33 @@ def _finalize(*, participant: Model, session: Model, instrument: str, page_view_
     if completed:
         host().all_submitted(session)
     return SubmitResult(response=response, created=True, session_completed=completed)
+
+
+REQUIRED_INSTRUMENT = "bfi10"
+
+
+def ordered_instruments(names: Iterable[str]) -> tuple[str, ...]:
+    """Rated instruments first (BFI-10 leading), the open question last: the order participants see."""
+    chosen = {get_instrument(n).id for n in names}
+    return tuple(sorted(chosen, key=lambda n: (n != REQUIRED_INSTRUMENT, get_instrument(n).kind == "text", n)))
+
+
+@transaction.atomic
+def study_instruments_set(*, study: Model, names: Iterable[str], actor: Any = None) -> tuple[str, ...]:
+    """Choose what a study asks after each session. BFI-10 is required (the report analyses it);
+    an unknown name is refused with the known ones, and nothing is written."""
+    try:
+        ordered = ordered_instruments(names)
+    except InstrumentError as exc:
+        raise QuestionnaireError(str(exc)) from exc
+    if REQUIRED_INSTRUMENT not in ordered:
+        raise QuestionnaireError(errors.BFI_REQUIRED)
+    StudyInstrument.objects.filter(study=study).delete()
+    StudyInstrument.objects.bulk_create(
+        StudyInstrument(study=study, instrument=name, order=i) for i, name in enumerate(ordered))
+    host().audit(actor=actor, action="instruments_set", study=study, target=str(getattr(study, "slug", "")),
+                 details={"instruments": list(ordered)})
+    return ordered
 
 
 def _locked_with_reason(response: Response, reason: str, missing: str) -> tuple[Response, str]:

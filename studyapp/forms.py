@@ -6,12 +6,14 @@ from django import forms
 from django.core.validators import MaxValueValidator, MinValueValidator
 
 from cognition.personality import Personality, PersonalityError
+from questionnaires.instruments import DEFAULT_INSTRUMENTS, registry
 from studyapp.models import Study
 from studyapp.services import PAPER_CONDITIONS, PersonalitySpec
 
 CUSTOM_LINE_HELP = "One personality per line, as 'LABEL: C=1,E=-1,A=0'. Leave empty for the paper's 12."
 BAD_CUSTOM_LINE = "Line {n}: {error}"
 MISSING_LABEL = "expected 'LABEL: C=…,E=…,A=…'"
+BFI_REQUIRED = "The BFI-10 is required: the report analyses it."
 
 
 class StudyCreateForm(forms.Form):
@@ -33,9 +35,26 @@ class StudyCreateForm(forms.Form):
     )
     seed = forms.IntegerField(initial=0, validators=[MinValueValidator(0), MaxValueValidator(2**62)])
     consent_text = forms.CharField(widget=forms.Textarea(attrs={"rows": 4}), required=False)
+    instruments = forms.MultipleChoiceField(
+        choices=lambda: [(name, inst.title.get("en", name)) for name, inst in registry().items()],
+        initial=list(DEFAULT_INSTRUMENTS), widget=forms.CheckboxSelectMultiple, required=False,
+        help_text="Asked after each session. The BFI-10 is required: the report analyses it.",
+    )
+    webcam = forms.BooleanField(
+        required=False, label="Ask participants for their webcam",
+        help_text="The robot then perceives their emotion and attention. Without it the robot sees no face; "
+                  "a wizard can set emotion and attention from the monitor.",
+    )
     personalities = forms.CharField(
         widget=forms.Textarea(attrs={"rows": 4}), required=False, help_text=CUSTOM_LINE_HELP
     )
+
+    def clean_instruments(self) -> list[str]:
+        """The BFI-10 is what the report analyses: a study without it is refused here, in words."""
+        chosen = list(self.cleaned_data["instruments"])
+        if "bfi10" not in chosen:
+            raise forms.ValidationError(BFI_REQUIRED)
+        return chosen
 
     def clean_personalities(self) -> list[PersonalitySpec] | None:
         """Parse custom lines with the cognition library's parser, so errors read the same."""

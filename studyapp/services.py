@@ -147,8 +147,14 @@ def study_create(
     consent_text: str = "",
     status: str = Study.Status.DRAFT,
     created_by: Any = None,
+    instruments: Sequence[str] | None = None,
+    webcam: bool = False,
 ) -> Study:
-    """Create a study with its design and its whole counterbalanced schedule, or nothing at all."""
+    """Create a study with its design and its whole counterbalanced schedule, or nothing at all.
+
+    ``instruments``: what is asked after each session (None: the paper's BFI-10 + open question);
+    ``webcam``: participants are asked for their camera so the robot perceives their emotion.
+    """
     personalities = list(personalities if personalities is not None else paper_personalities())
     _validate_design(conditions, personalities, sessions_per_participant)
     if Study.objects.filter(slug=slug).exists():
@@ -163,7 +169,16 @@ def study_create(
         consent_text=consent_text,
         status=status,
         created_by=created_by,
+        webcam=webcam,
     )
+    if instruments is not None:
+        from questionnaires import services as q_services
+        from questionnaires.errors import QuestionnaireError
+
+        try:
+            q_services.study_instruments_set(study=study, names=instruments, actor=created_by)
+        except QuestionnaireError as exc:
+            raise StudyError(exc.message) from exc
     Condition.objects.bulk_create(
         Condition(study=study, key=c.key, label=c.label, verbal=c.verbal, order=i)
         for i, c in enumerate(conditions)

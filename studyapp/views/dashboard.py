@@ -49,6 +49,8 @@ def study_create(request: HttpRequest) -> HttpResponse:
                 seed=data["seed"],
                 consent_text=data["consent_text"],
                 created_by=request.user,
+                instruments=data["instruments"],
+                webcam=data["webcam"],
             )
         except StudyError as exc:
             form.add_error(None, exc.message)

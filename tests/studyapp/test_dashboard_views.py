@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import re
+
 import pytest
 from django.urls import reverse
 
+from questionnaires import selectors as selectors_q
 from studyapp.models import Participant, Study
 
 pytestmark = pytest.mark.django_db
@@ -62,11 +65,13 @@ def test_create_study_via_form_paper_and_custom(client, researcher):
         "name": "Mine", "slug": "mine", "language": "it", "conditions": ["speaking"],
         "sessions_per_participant": 2, "participants_per_condition": 6, "seed": 3,
         "consent_text": "ok", "personalities": "EXT: C=0,E=1,A=0\nINT: C=0,E=-1,A=0",
+        "instruments": ["open_impression", "godspeed", "bfi10"], "webcam": "on",
     })
     assert resp.status_code == 302
     study = Study.objects.get(slug="mine")
     assert [p.label for p in study.personalities.all()] == ["EXT", "INT"]
-    assert study.schedule_rows.count() == 6 and study.language == "it"
+    assert study.schedule_rows.count() == 6 and study.language == "it" and study.webcam
+    assert selectors_q.study_instruments(study=study) == ("bfi10", "godspeed", "open_impression")
     page = client.get(reverse("dashboard:study_detail", args=["mine"])).content.decode()
     assert "0 / 3" in page  # EXT at session 1: none enrolled of 3 planned
 
@@ -81,11 +86,23 @@ def test_create_study_bad_input_writes_nothing(client, researcher, personalities
     resp = client.post(reverse("dashboard:study_create"), {
         "name": "Bad", "slug": "bad", "language": "en", "conditions": ["speaking"],
         "sessions_per_participant": 3, "participants_per_condition": 6, "seed": 0,
-        "personalities": personalities,
+        "personalities": personalities, "instruments": ["bfi10"],
     })
     assert resp.status_code == 400
     assert message in resp.content.decode()
     assert not Study.objects.exists()
+
+
+def test_create_study_without_the_bfi_is_refused_in_words(client, researcher):
+    client.force_login(researcher)
+    resp = client.post(reverse("dashboard:study_create"), {
+        "name": "NoBFI", "slug": "nobfi", "language": "en", "conditions": ["speaking"],
+        "sessions_per_participant": 3, "participants_per_condition": 6, "seed": 0, "instruments": ["godspeed"]})
+    assert resp.status_code == 400 and "The BFI-10 is required" in resp.content.decode()
+    assert not Study.objects.exists()
+    form = client.get(reverse("dashboard:study_create")).content.decode()
+    checked = set(re.findall(r'name="instruments" value="(\w+)"[^>]*checked', form))
+    assert checked == {"bfi10", "open_impression"} and 'value="godspeed"' in form  # the paper's, by default
 
 
 def test_enroll_shows_link_and_full_study_says_so(client, researcher, db):

@@ -174,3 +174,18 @@ def test_ending_a_game_by_hand_is_recorded_and_refused_while_a_worker_plays(pape
     services.session_finish_game(session=session, actor=researcher)
     event = SessionEvent.objects.get(session=session, kind="status")
     assert event.payload["by"] == "rita" and "by the experimenter" in event.payload["reason"]
+
+
+def test_study_create_chooses_instruments_and_webcam(db):
+    from questionnaires import selectors as q_selectors
+    from questionnaires.models import StudyInstrument
+
+    study = services.study_create(name="G", slug="g", instruments=["open_impression", "godspeed", "bfi10"], webcam=True)
+    assert q_selectors.study_instruments(study=study) == ("bfi10", "godspeed", "open_impression") and study.webcam
+    assert services.study_create(name="D", slug="d").webcam is False
+    assert q_selectors.study_instruments(study=Study.objects.get(slug="d")) == ("bfi10", "open_impression")
+    for names, message in ((["godspeed"], "BFI-10"), (["bfi10", "sus"], "sus")):
+        with pytest.raises(StudyError, match=message):
+            services.study_create(name="X", slug="x", instruments=names)
+        assert not Study.objects.filter(slug="x").exists()  # nothing at all was written
+    assert StudyInstrument.objects.count() == 3
