@@ -11,3 +11,12 @@ os.environ.setdefault("DJANGO_SETTINGS_MODULE", "studyapp.settings")
 app = Celery("personalab")
 app.config_from_object("django.conf:settings", namespace="CELERY")
 app.autodiscover_tasks(["studyapp"])
+
+CHECK_INTERRUPTED_EVERY_S = 10.0
+PRUNE_JOBS_EVERY_S = 6 * 3600.0
+#: Periodic work, run by the one worker started with -B (``make run`` starts it so): sessions whose
+#: worker stopped beating become ``interrupted``; old finished jobs' files are pruned.
+app.conf.beat_schedule = {
+    "check-interrupted-sessions": {"task": "studyapp.check_interrupted", "schedule": CHECK_INTERRUPTED_EVERY_S},
+    "prune-old-jobs": {"task": "studyapp.prune_jobs", "schedule": PRUNE_JOBS_EVERY_S},
+}

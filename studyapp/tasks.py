@@ -28,8 +28,6 @@ def health_check(probe: str) -> str:
 
 SESSION_SOFT_LIMIT_S = 3 * 3600
 SESSION_HARD_LIMIT_S = SESSION_SOFT_LIMIT_S + 120
-CHECK_INTERRUPTED_EVERY_S = 10.0
-PRUNE_JOBS_EVERY_S = 6 * 3600.0
 
 
 @shared_task(name="studyapp.run_session", acks_late=True, reject_on_worker_lost=False,
@@ -75,20 +73,6 @@ def jobs_keep_days() -> float:
     except ValueError:
         log.warning("PERSONALAB_JOBS_KEEP_DAYS=%r is not a number of days; keeping jobs 30 days", raw)
         return 30.0
-
-
-def _install_beat_schedule() -> None:
-    """The beat entries live next to their tasks, so a worker started with -B runs them by itself."""
-    from celery import current_app
-
-    schedule = dict(current_app.conf.beat_schedule or {})
-    schedule.setdefault("check-interrupted-sessions", {
-        "task": "studyapp.check_interrupted", "schedule": CHECK_INTERRUPTED_EVERY_S})
-    schedule.setdefault("prune-old-jobs", {"task": "studyapp.prune_jobs", "schedule": PRUNE_JOBS_EVERY_S})
-    current_app.conf.beat_schedule = schedule
-
-
-_install_beat_schedule()
 
 
 @worker_ready.connect

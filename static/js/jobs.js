@@ -13,6 +13,18 @@
     return a;
   }
 
+  // What a researcher checks first after a pilot: did every session run, and with which robot.
+  function pilotSummary(r) {
+    if (r.sessions === undefined) { return ""; }
+    var robot = String(r.generator || "").indexOf("model:") === 0
+      ? "the fine-tuned Personality Generator"
+      : "the rule-based mapping (no trained model: train it with manage.py train_generator)";
+    return count(r.participants, "simulated participant") + ", " + count(r.sessions, "session") + " (" +
+      count(r.valid_boards, "valid board") + ") in " + Math.round(r.wall_s) + " s; the robot used " + robot + ".";
+  }
+
+  function count(n, noun) { return n + " " + noun + (n === 1 ? "" : "s"); }
+
   function render(job) {
     var box = document.getElementById("job-live");
     if (!box) { return; }
@@ -23,6 +35,7 @@
     text(box.querySelector("[data-job-message]"), Math.round((job.fraction || 0) * 100) + "% " + (job.message || ""));
     var err = box.querySelector("[data-job-error]");
     if (err) { err.hidden = !job.error; text(err, job.error || ""); }
+    text(box.querySelector("[data-job-summary]"), job.done && job.kind === "pilot" ? pilotSummary(job.result || {}) : "");
     var list = box.querySelector("[data-job-files]");
     if (list && job.done) {
       list.replaceChildren();

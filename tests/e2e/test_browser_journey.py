@@ -122,6 +122,14 @@ def test_experimenter_then_participant_then_data(live_stack, experimenter, brows
     assert "Table 2" in report.content() or "table2" in report.content().lower()
     shots(report, "experimenter-report")
 
+    exp.bring_to_front()  # a one-bot pilot from the dashboard: real session in the worker, then its summary
+    exp.fill("input[name=participants]", "1")
+    exp.click("text=Run pilot")
+    summary = exp.wait_for_selector("#job-live [data-job-summary]:has-text('simulated participant')", timeout=GAME_MS)
+    assert "1 simulated participant, 1 session (1 valid board)" in summary.inner_text()
+    assert "fine-tuned Personality Generator" in summary.inner_text()
+    shots(exp, "experimenter-pilot")
+
 
 def _play_until_questionnaire(page, shots) -> None:
     """Click a free cell whenever the page offers one, until the questionnaire page opens."""

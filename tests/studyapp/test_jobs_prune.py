@@ -47,7 +47,8 @@ def test_keep_days_from_the_environment(monkeypatch, raw: str, days: float):
 
 
 def test_pruning_is_on_the_beat_schedule():
-    from celery import current_app
+    from studyapp.celery import app
 
-    entry = current_app.conf.beat_schedule["prune-old-jobs"]
+    entry = app.conf.beat_schedule["prune-old-jobs"]
     assert entry["task"] == "studyapp.prune_jobs" == tasks.prune_jobs.name
+    assert app.conf.beat_schedule["check-interrupted-sessions"]["task"] == tasks.check_interrupted.name
