@@ -79,9 +79,28 @@
       headers: { "X-Requested-With": "fetch" },
     })
       .then(function (r) { if (!r.ok) { throw new Error("HTTP " + r.status); } return r.json(); })
-      .then(function (job) { render(job); if (!job.done) { poll(job.status_url, render); } })
+      .then(function (job) { render(job); listed(job); if (!job.done) { poll(job.status_url, render); } })
       .catch(function (e) { render({ kind: "job", state: "ERROR", fraction: 0, message: "", error: String(e), done: true, files: [] }); })
       .finally(function () { if (button) { button.disabled = false; } });
+  }
+
+  // A job started here joins the "Recent jobs" table at once (it would otherwise appear on reload).
+  function listed(job) {
+    var body = document.querySelector("#job-list tbody");
+    if (!body || !job.status_url) { return; }
+    var empty = body.querySelector("[data-no-jobs]");
+    if (empty) { empty.remove(); }
+    var row = document.createElement("tr");
+    row.dataset.jobRow = "";
+    row.dataset.statusUrl = job.status_url;
+    [["kind", job.kind], ["cell-state", job.state], ["cell-progress", ""], ["cell-files", ""]].forEach(function (c) {
+      var td = document.createElement("td");
+      if (c[0] !== "kind") { td.setAttribute("data-" + c[0], ""); }
+      td.textContent = c[1];
+      row.appendChild(td);
+    });
+    body.insertBefore(row, body.firstChild);
+    refreshRow(row);
   }
 
   function refreshRow(row) {

@@ -115,6 +115,8 @@ def test_experimenter_then_participant_then_data(live_stack, experimenter, brows
     shots(exp, "experimenter-export")
     exp.click("text=Start report")
     exp.wait_for_selector("#job-live a:has-text('Open report.html')", timeout=GAME_MS)
+    exp.frame_locator("#job-live [data-job-view]").get_by_text("Table 2").first.wait_for()  # shown inline too
+    assert exp.locator("#job-list tr[data-job-row]").count() == 2  # export and report joined the list
     with exp.context.expect_page() as report_page:
         exp.click("#job-live a:has-text('Open report.html')")
     report = report_page.value
@@ -124,10 +126,11 @@ def test_experimenter_then_participant_then_data(live_stack, experimenter, brows
 
     exp.bring_to_front()  # a one-bot pilot from the dashboard: real session in the worker, then its summary
     exp.fill("input[name=participants]", "1")
-    exp.click("text=Run pilot")
+    exp.click("button:has-text('Run pilot')")
     summary = exp.wait_for_selector("#job-live [data-job-summary]:has-text('simulated participant')", timeout=GAME_MS)
     assert "1 simulated participant, 1 session (1 valid board)" in summary.inner_text()
     assert "fine-tuned Personality Generator" in summary.inner_text()
+    exp.frame_locator("#job-live [data-job-view]").get_by_text("Table 2").first.wait_for()  # the pilot's report
     shots(exp, "experimenter-pilot")
 
 
