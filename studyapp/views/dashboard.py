@@ -97,8 +97,9 @@ def participant_list(request: HttpRequest, slug: str) -> HttpResponse:
     """Each participant's schedule, status and (for those who run sessions) link."""
     study = study_or_404(slug)
     show_links = roles.can_run(request.user)
+    flags = q_selectors.participant_flags(study=study)
     participants = [
-        (p, participant_link(request, p.token) if show_links else None)
+        (p, participant_link(request, p.token) if show_links else None, flags.get(p.pk))
         for p in selectors.participant_list(study=study)
     ]
     return render(

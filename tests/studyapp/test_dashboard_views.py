@@ -135,3 +135,22 @@ def test_login_page_and_admin_registered(client, researcher):
               models.ScheduleRow, models.SessionEvent, models.AuditEntry, models.CodebookEntry,
               models.CodeAssignment):
         assert admin.site.is_registered(m)
+
+
+def test_participant_list_costs_the_same_queries_for_4_or_16_participants(client, researcher, paper_study):
+    """The questionnaire flags come from one query per page, not one per participant row."""
+    from django.db import connection
+    from django.test.utils import CaptureQueriesContext
+
+    from studyapp import services
+
+    client.force_login(researcher)
+    url = reverse("dashboard:participant_list", args=["paper"])
+    counts = []
+    for target in (4, 16):
+        while Participant.objects.count() < target:
+            services.participant_enroll(study=paper_study)
+        with CaptureQueriesContext(connection) as queries:
+            assert client.get(url).status_code == 200
+        counts.append(len(queries))
+    assert counts[0] == counts[1]
