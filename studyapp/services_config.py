@@ -96,6 +96,6 @@ def viewer_address(env: Mapping[str, str] | None = None) -> ViewerAddress:
 
     env = os.environ if env is None else env
     bind = env.get("PERSONALAB_VIEWER_BIND", "127.0.0.1").strip() or "127.0.0.1"
-    loopback = bind in ("127.0.0.1", "localhost", "::1")
-    advertise = env.get("PERSONALAB_VIEWER_HOST", "").strip() or ("127.0.0.1" if loopback else socket.getfqdn())
+    loopback = {"127.0.0.1": "127.0.0.1", "localhost": "127.0.0.1", "::1": "::1"}  # reach it where it listens
+    advertise = env.get("PERSONALAB_VIEWER_HOST", "").strip() or loopback.get(bind) or socket.getfqdn()
     return ViewerAddress(bind=bind, advertise=advertise)
