@@ -2,8 +2,9 @@
 
 sim_realtime_factor_<level>: simulated seconds of one full pick-and-place (planning included)
 per wall-clock second, at the 100/75/50 % velocity-and-acceleration levels.
-board_perception_ms: median OpenCV pipeline time per 320×240 frame on randomised scenes
-(rendering excluded: a real camera delivers frames for free).
+board_perception_ms: median OpenCV pipeline time per frame of the board window (208×208 of the
+320×240 camera since perception renders only its search window) on randomised scenes (rendering
+excluded: a real camera delivers frames for free).
 """
 
 from __future__ import annotations

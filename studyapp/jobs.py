@@ -110,22 +110,34 @@ def job_status(*, job_id: str) -> JobStatus | None:
 
 
 def jobs_prune(*, older_than_s: float, now: float | None = None) -> list[str]:
-    """Delete finished jobs not touched for `older_than_s` (their files are copies: the database
-    keeps the data and any report or export can be made again); running jobs are never touched.
-    A directory without a readable status counts as finished by its own modification time."""
+    """Delete jobs not touched for `older_than_s` (their files are copies: the database keeps the
+    data and any report or export can be made again). A running job rewrites its status as it
+    goes, so one silent that long died with its worker. Only job directories (UUID names) are
+    considered, whatever else the folder holds; an unreadable status counts by the directory's
+    modification time."""
     now = time.time() if now is None else now
     root, removed = jobs_root(), []
     if not root.is_dir():
         return removed
     for directory in root.iterdir():
-        status = job_status(job_id=directory.name) if directory.is_dir() else None
-        if status is not None and not status.done:
+        if not directory.is_dir() or not _is_job_id(directory.name):
             continue
+        try:
+            status = job_status(job_id=directory.name)
+        except (OSError, ValueError, TypeError):  # half-written or foreign status.json
+            status = None
         touched = status.updated_at if status is not None else directory.stat().st_mtime
-        if now - touched > older_than_s and directory.is_dir():
+        if now - touched > older_than_s:
             shutil.rmtree(directory, ignore_errors=True)
             removed.append(directory.name)
     return removed
+
+
+def _is_job_id(name: str) -> bool:
+    try:
+        return str(uuid.UUID(name)) == name
+    except ValueError:
+        return False
 
 
 def job_create(*, kind: Kind, study: Study, user: Any, params: dict[str, Any]) -> JobStatus:

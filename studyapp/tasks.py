@@ -59,7 +59,7 @@ def check_interrupted() -> list[int]:
 
 @shared_task(name="studyapp.prune_jobs")
 def prune_jobs() -> list[str]:
-    """Periodic (beat): finished report/export/pilot jobs older than PERSONALAB_JOBS_KEEP_DAYS go."""
+    """Periodic (beat): report/export/pilot jobs untouched for PERSONALAB_JOBS_KEEP_DAYS go."""
     from studyapp.jobs import jobs_prune
 
     return jobs_prune(older_than_s=jobs_keep_days() * 86400)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import time
 import uuid
 from pathlib import Path
@@ -23,15 +24,22 @@ def _job(root: Path, state: str, age_days: float, now: float) -> str:
     return status.id
 
 
-def test_only_old_finished_jobs_go(settings, tmp_path: Path):
+def test_only_old_jobs_go_and_nothing_else_in_the_folder(settings, tmp_path: Path):
     settings.PERSONALAB_JOBS_DIR = str(tmp_path)
     now = time.time()
     old_done = _job(tmp_path, "SUCCESS", 40, now)
     old_failed = _job(tmp_path, "FAILURE", 31, now)
+    dead = _job(tmp_path, "PROGRESS", 90, now)  # its worker died 90 days ago: a live job writes as it goes
     recent = _job(tmp_path, "SUCCESS", 2, now)
-    running = _job(tmp_path, "PROGRESS", 90, now)  # a very long pilot is still someone's work
-    assert sorted(jobs.jobs_prune(older_than_s=30 * DAY, now=now)) == sorted([old_done, old_failed])
-    assert {p.name for p in tmp_path.iterdir()} == {recent, running}
+    running = _job(tmp_path, "PROGRESS", 0.01, now)
+    corrupt = _job(tmp_path, "SUCCESS", 40, now)
+    (tmp_path / corrupt / jobs.STATUS_FILE).write_text("{half-writ")
+    os.utime(tmp_path / corrupt, (now - 40 * DAY, now - 40 * DAY))
+    foreign = tmp_path / "models"  # not a job: never touched, however old
+    foreign.mkdir()
+    os.utime(foreign, (now - 400 * DAY, now - 400 * DAY))
+    assert sorted(jobs.jobs_prune(older_than_s=30 * DAY, now=now)) == sorted([old_done, old_failed, dead, corrupt])
+    assert {p.name for p in tmp_path.iterdir()} == {recent, running, "models"}
     assert jobs.jobs_prune(older_than_s=30 * DAY, now=now) == []
 
 
