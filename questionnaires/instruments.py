@@ -199,5 +199,10 @@ def get_instrument(name: str) -> Instrument:
         raise InstrumentError(UNKNOWN_INSTRUMENT.format(name=name, known=", ".join(sorted(known)))) from exc
 
 
+def researcher_label(name: str) -> str:
+    """How the dashboard names an instrument: its id (as in exports) and the title participants read."""
+    return f"{name} — {get_instrument(name).title.get('en', name)}"
+
+
 # What a study asks after each session unless it selects otherwise (the paper's questionnaire).
 DEFAULT_INSTRUMENTS: tuple[str, ...] = ("bfi10", "open_impression")

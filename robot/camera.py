@@ -21,6 +21,7 @@ from robot.scene import SceneLayout
 
 Vec3 = tuple[float, float, float]
 ROI_MARGIN_PX = 6
+ERR_OUT_OF_VIEW = "the camera does not see the board: check the camera pose against the table layout"
 
 
 @dataclass(frozen=True)
@@ -93,6 +94,8 @@ class OverheadCamera:
         v0 = max(0, int(math.floor(full[:, 1].min())) - margin_px)
         u1 = min(self.width, int(math.ceil(full[:, 0].max())) + margin_px)
         v1 = min(self.height, int(math.ceil(full[:, 1].max())) + margin_px)
+        if u1 - u0 < 1 or v1 - v0 < 1:
+            raise ValueError(ERR_OUT_OF_VIEW)
         return dataclasses.replace(self, roi=(u0, v0, u1 - u0, v1 - v0))
 
 

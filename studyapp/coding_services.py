@@ -24,6 +24,7 @@ DUPLICATE_CODE = "The codebook already has the code {code!r}."
 OPPOSITE_IS_SELF = "A code cannot be its own opposite ({code!r})."
 WRONG_STUDY = "Code {code!r} belongs to another study than this session."
 NO_OPEN_ANSWER = "Session {session} has no submitted open answer to code."
+CODE_GONE = "Code {code!r} is no longer in the codebook (removed meanwhile); nothing was changed."
 CODE_IN_USE = ("Code {code!r} is given to {n} answer(s); take it back from them first, so no coding is lost "
                "by accident.")
 
@@ -94,7 +95,10 @@ def code_update(
 @transaction.atomic
 def code_delete(*, entry: CodebookEntry, actor: Any = None) -> None:
     """Remove a code nobody gave (a typo, a dropped theme); its opposite is unlinked, not removed."""
-    entry = CodebookEntry.objects.select_for_update().get(pk=entry.pk)
+    locked = CodebookEntry.objects.select_for_update().filter(pk=entry.pk).first()
+    if locked is None:
+        raise StudyError(CODE_GONE.format(code=entry.code))
+    entry = locked  # assignments lock the code too, so none can slip in between count and delete
     given = CodeAssignment.objects.filter(code=entry).count()
     if given:
         raise StudyError(CODE_IN_USE.format(code=entry.code, n=given))
@@ -113,16 +117,21 @@ def _open_text(session: Session) -> str | None:
     return answer.text if answer is not None else None
 
 
-def _check(session: Session, entry: CodebookEntry) -> None:
-    if session.participant.study_id != entry.study_id:
-        raise StudyError(WRONG_STUDY.format(code=entry.code))
+def _check(session: Session, entry: CodebookEntry) -> CodebookEntry:
+    """The code, locked for this write (a colleague may have just removed it), and of this study."""
+    locked = CodebookEntry.objects.select_for_update().filter(pk=entry.pk).first()
+    if locked is None:
+        raise StudyError(CODE_GONE.format(code=entry.code))
+    if session.participant.study_id != locked.study_id:
+        raise StudyError(WRONG_STUDY.format(code=locked.code))
+    return locked
 
 
 @transaction.atomic
 def code_assign(*, session: Session, entry: CodebookEntry, coder: Any) -> CodeAssignment:
     """Give a code to a session's open answer; giving it again changes nothing (no second audit)."""
     session = Session.objects.select_related("participant").get(pk=session.pk)
-    _check(session, entry)
+    entry = _check(session, entry)
     text = _open_text(session)
     if text is None:
         raise StudyError(NO_OPEN_ANSWER.format(session=f"{session.participant.code}/{session.index}"))
@@ -142,7 +151,7 @@ def code_assign(*, session: Session, entry: CodebookEntry, coder: Any) -> CodeAs
 def code_unassign(*, session: Session, entry: CodebookEntry, coder: Any) -> bool:
     """Take a code back from an answer; returns whether there was one to take."""
     session = Session.objects.select_related("participant").get(pk=session.pk)
-    _check(session, entry)
+    entry = _check(session, entry)
     deleted, _ = CodeAssignment.objects.filter(session=session, code=entry).delete()
     if deleted:
         audit_record(actor=coder, study=entry.study, action="code_unassign",

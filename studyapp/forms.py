@@ -6,7 +6,7 @@ from django import forms
 from django.core.validators import MaxValueValidator, MinValueValidator
 
 from cognition.personality import Personality, PersonalityError
-from questionnaires.instruments import DEFAULT_INSTRUMENTS, registry
+from questionnaires.instruments import DEFAULT_INSTRUMENTS, registry, researcher_label
 from studyapp.models import Study
 from studyapp.services import PAPER_CONDITIONS, PersonalitySpec
 
@@ -36,7 +36,7 @@ class StudyCreateForm(forms.Form):
     seed = forms.IntegerField(initial=0, validators=[MinValueValidator(0), MaxValueValidator(2**62)])
     consent_text = forms.CharField(widget=forms.Textarea(attrs={"rows": 4}), required=False)
     instruments = forms.MultipleChoiceField(
-        choices=lambda: [(name, inst.title.get("en", name)) for name, inst in registry().items()],
+        choices=lambda: [(name, researcher_label(name)) for name in registry()],
         initial=list(DEFAULT_INSTRUMENTS), widget=forms.CheckboxSelectMultiple, required=False,
         help_text="Asked after each session. The BFI-10 is required: the report analyses it.",
     )

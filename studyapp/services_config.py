@@ -7,6 +7,7 @@ stack supervisor can never disagree about it.
 
 from __future__ import annotations
 
+import logging
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -95,7 +96,12 @@ def viewer_address(env: Mapping[str, str] | None = None) -> ViewerAddress:
     import socket
 
     env = os.environ if env is None else env
-    bind = env.get("PERSONALAB_VIEWER_BIND", "127.0.0.1").strip() or "127.0.0.1"
+    bind = env.get("PERSONALAB_VIEWER_BIND", "").strip().strip("[]") or "127.0.0.1"  # "[::1]" is "::1"
     loopback = {"127.0.0.1": "127.0.0.1", "localhost": "127.0.0.1", "::1": "::1"}  # reach it where it listens
-    advertise = env.get("PERSONALAB_VIEWER_HOST", "").strip() or loopback.get(bind) or socket.getfqdn()
+    advertise = env.get("PERSONALAB_VIEWER_HOST", "").strip().strip("[]") or loopback.get(bind)
+    if not advertise:
+        advertise = socket.getfqdn()
+        logging.getLogger(__name__).warning(
+            "PERSONALAB_VIEWER_BIND=%s without PERSONALAB_VIEWER_HOST: the web server will reach this worker's "
+            "3D views as %r; set PERSONALAB_VIEWER_HOST if it knows this machine by another name", bind, advertise)
     return ViewerAddress(bind=bind, advertise=advertise)

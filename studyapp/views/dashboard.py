@@ -9,6 +9,7 @@ from django.urls import reverse
 from django.views.decorators.http import require_POST
 
 from questionnaires import selectors as q_selectors
+from questionnaires.instruments import researcher_label
 from studyapp import roles, selectors, services
 from studyapp.errors import StudyError
 from studyapp.forms import EnrollForm, StudyCreateForm
@@ -73,7 +74,7 @@ def study_detail(request: HttpRequest, slug: str) -> HttpResponse:
             "balance": selectors.study_balance(study=study),
             "can_design": roles.can_design(request.user),
             "enroll_form": EnrollForm(),
-            "instruments": q_selectors.study_instruments(study=study),
+            "instruments": [researcher_label(name) for name in q_selectors.study_instruments(study=study)],
         },
     )
 

@@ -44,3 +44,15 @@ def test_board_window_is_the_same_pixels_as_the_whole_frame(embodiment):
     corners = np.array(embodiment.calibration.corners_px)  # the calibration speaks the window's pixels
     assert np.allclose(corners, np.array(calibrate(OverheadCamera(), SceneLayout()).corners_px) - (u0, v0))
     assert embodiment.observe_board().cells[0] == "B" and embodiment.observe_board().cells[8] == "B"
+
+
+def test_a_camera_that_misses_the_board_says_so():
+    import dataclasses
+
+    import pytest
+
+    from robot.camera import ERR_OUT_OF_VIEW, board_camera
+
+    away = dataclasses.replace(OverheadCamera(), target=(3.0, 3.0, 0.0), eye=(3.0, 3.0, 0.95))
+    with pytest.raises(ValueError, match=ERR_OUT_OF_VIEW.split(":")[0]):
+        board_camera(away, SceneLayout(), 0.15)

@@ -169,3 +169,14 @@ def test_only_a_code_nobody_was_given_can_be_removed(study, researcher, observer
     body = _page(client, study).content.decode()
     delete_forms = body.count(f'action="{url}"')
     assert delete_forms == 1  # "unused" may go; "slow" is given, so it has no Remove button
+
+
+def test_a_code_removed_meanwhile_is_said_so_not_a_crash(study, researcher):
+    """Two researchers: one removes a code while the other, with the page still open, gives it."""
+    stale = coding_services.code_create(study=study, code="typo", actor=researcher)
+    CodebookEntry.objects.filter(pk=stale.pk).delete()  # the colleague's removal
+    with pytest.raises(StudyError, match="no longer in the codebook"):
+        coding_services.code_assign(session=_session("P001", 1), entry=stale, coder=researcher)
+    with pytest.raises(StudyError, match="no longer in the codebook"):
+        coding_services.code_delete(entry=stale, actor=researcher)
+    assert not CodeAssignment.objects.exists()

@@ -74,7 +74,8 @@ def test_create_study_via_form_paper_and_custom(client, researcher):
     assert selectors_q.study_instruments(study=study) == ("bfi10", "godspeed", "open_impression")
     page = client.get(reverse("dashboard:study_detail", args=["mine"])).content.decode()
     assert "0 / 3" in page  # EXT at session 1: none enrolled of 3 planned
-    assert "After each session: bfi10, godspeed, open_impression · webcam asked" in page
+    assert ("After each session: bfi10 — Your impression of the robot; godspeed — Godspeed questionnaire; "
+            "open_impression — In your own words · webcam asked") in page
 
 
 @pytest.mark.parametrize("personalities,message", [

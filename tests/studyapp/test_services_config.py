@@ -31,6 +31,7 @@ def test_viewers_stay_on_loopback_unless_the_lab_opens_them():
     assert viewer_address({}) == viewer_address({"PERSONALAB_VIEWER_BIND": "127.0.0.1"})
     assert viewer_address({}).bind == "127.0.0.1" and viewer_address({}).advertise == "127.0.0.1"
     assert viewer_address({"PERSONALAB_VIEWER_BIND": "::1"}).advertise == "::1"
+    assert viewer_address({"PERSONALAB_VIEWER_BIND": "[::1]"}) == viewer_address({"PERSONALAB_VIEWER_BIND": "::1"})
     opened = viewer_address({"PERSONALAB_VIEWER_BIND": "0.0.0.0"})
     assert opened.bind == "0.0.0.0" and opened.advertise == socket.getfqdn()
     named = viewer_address({"PERSONALAB_VIEWER_BIND": "0.0.0.0", "PERSONALAB_VIEWER_HOST": "worker-2.lab"})
