@@ -212,14 +212,22 @@ def _tracked(status: JobStatus, forward: Progress | None) -> Progress:
     return report
 
 
-def _run(job_id: str, work: Callable[[JobStatus, Progress], None], forward: Progress | None) -> dict[str, Any]:
+Work = Callable[[JobStatus, Progress, Study, Path], None]
+
+
+def _run(job_id: str, study_id: int, output: str, work: Work, forward: Progress | None) -> dict[str, Any]:
+    """Run ``work`` once per job (a redelivered task returns the recorded status) into a fresh
+    ``<job>/<output>/``, recording progress, success or the failure in the job's status file."""
     status = job_status(job_id=job_id)
     if status is None:
         raise ValueError(BAD_JOB_ID.format(job_id=job_id))
     if status.done:  # a redelivered task: the job already ran
         return status.to_dict()
     try:
-        work(status, _tracked(status, forward))
+        out = job_dir(job_id) / output
+        if out.exists():  # a retried attempt's leftovers
+            shutil.rmtree(out)
+        work(status, _tracked(status, forward), Study.objects.get(pk=study_id), out)
     except Exception as exc:
         status.state, status.error, status.message = "FAILURE", f"{type(exc).__name__}: {exc}", "failed"
         _write_status(status)
@@ -235,18 +243,14 @@ def report_job_run(*, job_id: str, study_id: int, include_pilot: bool, user_id: 
 
     from studyapp.export.writers import zip_directory
 
-    def work(status: JobStatus, say: Progress) -> None:
-        study = Study.objects.get(pk=study_id)
-        out = job_dir(job_id) / REPORT_DIR
-        if out.exists():
-            shutil.rmtree(out)
+    def work(status: JobStatus, say: Progress, study: Study, out: Path) -> None:
         result = report_build(study=study, out_dir=out, include_pilot=include_pilot,
                               actor=_actor(user_id, "task:build_report"), progress=say)
         zip_directory(out, job_dir(job_id) / REPORT_ZIP)
         status.files = [p.name for p in result.files] + [REPORT_ZIP]
         status.result = {"data_sha256": result.data_hash, "seconds": round(result.timings["wall"], 3)}
 
-    return _run(job_id, work, progress)
+    return _run(job_id, study_id, REPORT_DIR, work, progress)
 
 
 def export_job_run(*, job_id: str, study_id: int, include_pilot: bool, include_excluded: bool,
@@ -255,11 +259,7 @@ def export_job_run(*, job_id: str, study_id: int, include_pilot: bool, include_e
 
     from studyapp.export.writers import zip_directory
 
-    def work(status: JobStatus, say: Progress) -> None:
-        study = Study.objects.get(pk=study_id)
-        out = job_dir(job_id) / EXPORT_DIR
-        if out.exists():
-            shutil.rmtree(out)
+    def work(status: JobStatus, say: Progress, study: Study, out: Path) -> None:
         options = ExportOptions(include_pilot=include_pilot, include_excluded=include_excluded)
         counts, digest = export_build(study=study, out_dir=out, options=options,
                                       actor=_actor(user_id, "task:build_export"),
@@ -269,7 +269,7 @@ def export_job_run(*, job_id: str, study_id: int, include_pilot: bool, include_e
         status.files = [EXPORT_ZIP]
         status.result = {"rows": counts, "data_sha256": digest, "zip_sha256": zip_sha}
 
-    return _run(job_id, work, progress)
+    return _run(job_id, study_id, EXPORT_DIR, work, progress)
 
 
 def pilot_job_run(*, job_id: str, study_id: int, participants: int, seed: int, user_id: int | None,
@@ -279,11 +279,7 @@ def pilot_job_run(*, job_id: str, study_id: int, participants: int, seed: int, u
     from studyapp.export.writers import zip_directory
     from studyapp.pilot.simulate import simulate_study
 
-    def work(status: JobStatus, say: Progress) -> None:
-        study = Study.objects.get(pk=study_id)
-        out = job_dir(job_id) / REPORT_DIR
-        if out.exists():
-            shutil.rmtree(out)
+    def work(status: JobStatus, say: Progress, study: Study, out: Path) -> None:
         result = simulate_study(study=study, participants=participants, seed=seed, report_dir=out, progress=say)
         zip_directory(out, job_dir(job_id) / REPORT_ZIP)
         status.files = sorted(p.name for p in out.iterdir() if p.is_file()) + [REPORT_ZIP]
@@ -291,7 +287,7 @@ def pilot_job_run(*, job_id: str, study_id: int, participants: int, seed: int, u
         audit_record(actor=_actor(user_id, "task:run_pilot"), action="pilot", study=study,
                      target=study.slug, details=result.summary())
 
-    return _run(job_id, work, progress)
+    return _run(job_id, study_id, REPORT_DIR, work, progress)
 
 
 def _send(status: JobStatus, send: Callable[[], object]) -> JobStatus:

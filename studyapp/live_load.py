@@ -17,7 +17,6 @@ CPU speed, so N sessions fit in minutes.
 from __future__ import annotations
 
 import asyncio
-import json
 import random
 import statistics
 import sys
@@ -187,10 +186,6 @@ def check(result: LiveLoadResult, stored: dict[str, dict[str, Any]], *, question
 
 
 if __name__ == "__main__":
-    command = sys.argv[1]
-    if command == "prepare":
-        print(json.dumps(prepare(int(sys.argv[2]))))
-    elif command == "verify":
-        print(json.dumps(verify()))
-    else:
-        raise SystemExit(f"unknown command {command!r}: use prepare N or verify")
+    from studyapp.load import script_main
+
+    script_main(prepare, verify, sys.argv)

@@ -14,6 +14,7 @@ import re
 import statistics
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -113,40 +114,53 @@ async def _timed(result: LoadResult, bucket: list[float], coro: Any) -> httpx.Re
     return resp
 
 
+#: what a simulated participant answers: (instrument id, item id, the page's HTML) -> value
+Chooser = Callable[[str, str, str], Any]
+
+
+async def answer_pages(client: httpx.AsyncClient, token: str, resp: httpx.Response, result: LoadResult,
+                       choose: Chooser, rng: random.Random, think_s: tuple[float, float], *,
+                       item_ms: int = 1200) -> None:
+    """From the page ``resp``: autosave every item as a participant clicks it, then submit, for each
+    questionnaire until the session's pages end (bfi10, the open question, Godspeed if asked)."""
+    who = token[:6]
+    for _ in range(4):
+        session_m, instrument_m = SESSION_RE.search(resp.text), INSTRUMENT_RE.search(resp.text)
+        csrf_m = CSRF_RE.search(resp.text)
+        if not session_m or not instrument_m or not csrf_m:
+            break
+        form: dict[str, str] = {"csrfmiddlewaretoken": csrf_m.group(1), "action": "submit"}
+        for item in ITEM_RE.findall(resp.text):
+            value = choose(instrument_m.group(1), item, resp.text)
+            await asyncio.sleep(rng.uniform(*think_s))  # reading the item
+            saved = await _timed(result, result.answer_ms, client.post(
+                f"/p/{token}/answer/", headers={"X-CSRFToken": client.cookies.get("csrftoken", "")},
+                json={"session": int(session_m.group(1)), "instrument": instrument_m.group(1),
+                      "answers": [{"item": item, "value": value, "ms": item_ms}]}))
+            if saved.status_code != 200:
+                result.errors.append(f"{who} autosave {item}: {saved.status_code}")
+            form[f"item_{item}"] = str(value)
+        page_url = str(resp.url)
+        resp = await _timed(result, result.page_ms, client.post(page_url, data=form))
+        if resp.status_code != 200 or str(resp.url) == page_url:
+            result.errors.append(f"{who} submit refused on {page_url}: {resp.status_code}")
+            return
+    result.finished += 1
+
+
 async def participant_flow(base_url: str, token: str, rng: random.Random, result: LoadResult,
                            think_s: tuple[float, float] = (0.5, 2.0)) -> None:
     """Open the link, autosave each answer, submit each questionnaire, until the session's pages end."""
+
+    def choose(instrument: str, item: str, page: str) -> Any:
+        if item.endswith("_attention"):
+            return 5
+        return "Fine, a robot." if item in TEXT_ITEM_RE.findall(page) else rng.randint(1, 5)
+
     await asyncio.sleep(rng.uniform(0, 5.0))  # participants open their links over a few seconds
     async with httpx.AsyncClient(base_url=base_url, follow_redirects=True, timeout=60) as client:
         resp = await _timed(result, result.page_ms, client.get(f"/p/{token}/"))
-        for _ in range(4):  # bfi10, open question (and Godspeed when a study asks it)
-            session_m, instrument_m = SESSION_RE.search(resp.text), INSTRUMENT_RE.search(resp.text)
-            if not session_m or not instrument_m:
-                break
-            csrf = client.cookies.get("csrftoken", "")
-            text_items = set(TEXT_ITEM_RE.findall(resp.text))
-            form: dict[str, str] = {"csrfmiddlewaretoken": CSRF_RE.search(resp.text).group(1), "action": "submit"}
-            for item in ITEM_RE.findall(resp.text):
-                value: Any = "Fine, a robot." if item in text_items else rng.randint(1, 5)
-                if item.endswith("_attention"):
-                    value = 5
-                await asyncio.sleep(rng.uniform(*think_s))  # reading the item
-                saved = await _timed(result, result.answer_ms, client.post(
-                    f"/p/{token}/answer/", headers={"X-CSRFToken": csrf},
-                    json={"session": int(session_m.group(1)), "instrument": instrument_m.group(1),
-                          "answers": [{"item": item, "value": value, "ms": 1200}]}))
-                if saved.status_code != 200:
-                    result.errors.append(f"{token[:6]} autosave {item}: {saved.status_code}")
-                form[f"item_{item}"] = str(value)
-            page_url = str(resp.url)
-            resp = await _timed(result, result.page_ms, client.post(page_url, data=form))
-            if resp.status_code != 200:
-                result.errors.append(f"{token[:6]} submit: {resp.status_code}")
-                return
-            if str(resp.url) == page_url:
-                result.errors.append(f"{token[:6]} submit refused on {page_url}")
-                return
-        result.finished += 1
+        await answer_pages(client, token, resp, result, choose, rng, think_s)
 
 
 async def run_users(base_url: str, tokens: list[str], *, seed: int = 0,
@@ -159,11 +173,17 @@ async def run_users(base_url: str, tokens: list[str], *, seed: int = 0,
     return result
 
 
-if __name__ == "__main__":
-    command = sys.argv[1]
+def script_main(prepare: Callable[[int], Any], verify: Callable[[], Any], argv: list[str]) -> None:
+    """``python -m <load module> prepare N | verify``: the load tests' set-up and check, in the stack's
+    own environment (its database), with the result as one JSON line."""
+    command = argv[1] if len(argv) > 1 else ""
     if command == "prepare":
-        print(json.dumps(prepare(int(sys.argv[2]))))
+        print(json.dumps(prepare(int(argv[2]))))
     elif command == "verify":
         print(json.dumps(verify()))
     else:
         raise SystemExit(f"unknown command {command!r}: use prepare N or verify")
+
+
+if __name__ == "__main__":
+    script_main(prepare, verify, sys.argv)

@@ -272,37 +272,20 @@ async def answer_over_http(base_url: str, token: str, bot: SimulatedParticipant,
     ``studyapp.load.participant_flow`` does, but with the bot's own answers: what it perceived in
     this session (``answer_instrument``, ``open_impression``), never the assigned personality."""
     from questionnaires.instruments import get_instrument
-    from studyapp.load import CSRF_RE, INSTRUMENT_RE, ITEM_RE, SESSION_RE, _timed
+    from studyapp.load import _timed, answer_pages
     from studyapp.pilot.participant_model import answer_instrument, open_impression
 
     assert bot.impression is not None and bot.style is not None
     scores = bot.rating_targets()
-    who = token[:6]
+    style = bot.style
+    answers: dict[str, dict[str, int]] = {}  # per instrument, drawn once when its page opens
+
+    def choose(instrument: str, item: str, page: str) -> Any:
+        if instrument not in answers:
+            answers[instrument] = answer_instrument(get_instrument(instrument), scores, style, bot.rng)
+        value = answers[instrument].get(item)
+        return value if value is not None else open_impression(scores, language, bot.rng)
+
     async with httpx.AsyncClient(base_url=base_url, follow_redirects=True, timeout=60) as client:
         resp = await _timed(result, result.page_ms, client.get(f"/p/{token}/"))
-        for _ in range(4):  # bfi10, open question (and Godspeed when a study asks it)
-            session_m, instrument_m = SESSION_RE.search(resp.text), INSTRUMENT_RE.search(resp.text)
-            csrf_m = CSRF_RE.search(resp.text)
-            if not session_m or not instrument_m or not csrf_m:
-                break
-            instrument = get_instrument(instrument_m.group(1))
-            values: dict[str, Any] = dict(answer_instrument(instrument, scores, bot.style, bot.rng))
-            form: dict[str, str] = {"csrfmiddlewaretoken": csrf_m.group(1), "action": "submit"}
-            for item in ITEM_RE.findall(resp.text):
-                value = values.get(item)
-                if value is None:
-                    value = open_impression(scores, language, bot.rng)
-                await asyncio.sleep(bot.rng.uniform(*think_s))  # reading the item
-                saved = await _timed(result, result.answer_ms, client.post(
-                    f"/p/{token}/answer/", headers={"X-CSRFToken": client.cookies.get("csrftoken", "")},
-                    json={"session": int(session_m.group(1)), "instrument": instrument_m.group(1),
-                          "answers": [{"item": item, "value": value, "ms": 1500}]}))
-                if saved.status_code != 200:
-                    result.errors.append(f"{who} autosave {item}: {saved.status_code}")
-                form[f"item_{item}"] = str(value)
-            page_url = str(resp.url)
-            resp = await _timed(result, result.page_ms, client.post(page_url, data=form))
-            if resp.status_code != 200 or str(resp.url) == page_url:
-                result.errors.append(f"{who} submit refused on {page_url}: {resp.status_code}")
-                return
-        result.finished += 1
+        await answer_pages(client, token, resp, result, choose, bot.rng, think_s, item_ms=1500)
