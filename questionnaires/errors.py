@@ -26,7 +26,7 @@ ALREADY_EXCLUDED = _("This response is already excluded.")
 RESTORE_REASON_REQUIRED = _("Give a reason for counting this response again.")
 NOT_EXCLUDED = _("This response is not excluded, so there is nothing to restore.")
 UNKNOWN_RESPONSE = _("There is no such response.")
-BFI_REQUIRED = _("A study asks the BFI-10 after each session: the report analyses it.")
+BFI_REQUIRED = _("The BFI-10 is required: the report analyses it.")
 
 
 class QuestionnaireError(Exception):

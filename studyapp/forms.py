@@ -6,14 +6,15 @@ from django import forms
 from django.core.validators import MaxValueValidator, MinValueValidator
 
 from cognition.personality import Personality, PersonalityError
+from questionnaires import errors as q_errors
 from questionnaires.instruments import DEFAULT_INSTRUMENTS, registry, researcher_label
+from questionnaires.services import REQUIRED_INSTRUMENT
 from studyapp.models import Study
 from studyapp.services import PAPER_CONDITIONS, PersonalitySpec
 
 CUSTOM_LINE_HELP = "One personality per line, as 'LABEL: C=1,E=-1,A=0'. Leave empty for the paper's 12."
 BAD_CUSTOM_LINE = "Line {n}: {error}"
 MISSING_LABEL = "expected 'LABEL: C=…,E=…,A=…'"
-BFI_REQUIRED = "The BFI-10 is required: the report analyses it."
 
 
 class StudyCreateForm(forms.Form):
@@ -52,8 +53,8 @@ class StudyCreateForm(forms.Form):
     def clean_instruments(self) -> list[str]:
         """The BFI-10 is what the report analyses: a study without it is refused here, in words."""
         chosen = list(self.cleaned_data["instruments"])
-        if "bfi10" not in chosen:
-            raise forms.ValidationError(BFI_REQUIRED)
+        if REQUIRED_INSTRUMENT not in chosen:
+            raise forms.ValidationError(str(q_errors.BFI_REQUIRED))  # the service's rule, said at the field
         return chosen
 
     def clean_personalities(self) -> list[PersonalitySpec] | None:
