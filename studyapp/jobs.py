@@ -9,6 +9,7 @@ the status view check the job belongs to the study before showing anything.
 from __future__ import annotations
 
 import json
+import logging
 import os
 import re
 import shutil
@@ -131,6 +132,17 @@ def jobs_prune(*, older_than_s: float, now: float | None = None) -> list[str]:
             shutil.rmtree(directory, ignore_errors=True)
             removed.append(directory.name)
     return removed
+
+
+def jobs_keep_days() -> float:
+    """How long jobs' files are kept (PERSONALAB_JOBS_KEEP_DAYS, default 30; the data stay in the database)."""
+    raw = os.environ.get("PERSONALAB_JOBS_KEEP_DAYS", "30")
+    try:
+        return max(1.0, float(raw))
+    except ValueError:
+        logging.getLogger(__name__).warning(
+            "PERSONALAB_JOBS_KEEP_DAYS=%r is not a number of days; keeping jobs 30 days", raw)
+        return 30.0
 
 
 def _is_job_id(name: str) -> bool:

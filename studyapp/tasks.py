@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import logging
-import os
 import socket
 from collections.abc import Callable
 
@@ -12,8 +10,6 @@ from celery.signals import worker_init, worker_ready
 from django.utils import timezone
 
 from studyapp.consumers import HEALTH_GROUP_PREFIX
-
-log = logging.getLogger(__name__)
 
 
 @shared_task(name="studyapp.health_check")
@@ -60,19 +56,9 @@ def check_interrupted() -> list[int]:
 @shared_task(name="studyapp.prune_jobs")
 def prune_jobs() -> list[str]:
     """Periodic (beat): report/export/pilot jobs untouched for PERSONALAB_JOBS_KEEP_DAYS go."""
-    from studyapp.jobs import jobs_prune
+    from studyapp.jobs import jobs_keep_days, jobs_prune
 
     return jobs_prune(older_than_s=jobs_keep_days() * 86400)
-
-
-def jobs_keep_days() -> float:
-    """How long finished jobs' files are kept (days, default 30; the data stay in the database)."""
-    raw = os.environ.get("PERSONALAB_JOBS_KEEP_DAYS", "30")
-    try:
-        return max(1.0, float(raw))
-    except ValueError:
-        log.warning("PERSONALAB_JOBS_KEEP_DAYS=%r is not a number of days; keeping jobs 30 days", raw)
-        return 30.0
 
 
 @worker_ready.connect

@@ -51,7 +51,7 @@ def test_no_jobs_dir_is_nothing_to_do(settings, tmp_path: Path):
 @pytest.mark.parametrize(("raw", "days"), [("30", 30.0), ("7", 7.0), ("0", 1.0), ("soon", 30.0)])
 def test_keep_days_from_the_environment(monkeypatch, raw: str, days: float):
     monkeypatch.setenv("PERSONALAB_JOBS_KEEP_DAYS", raw)
-    assert tasks.jobs_keep_days() == days
+    assert jobs.jobs_keep_days() == days
 
 
 def test_pruning_is_on_the_beat_schedule():
