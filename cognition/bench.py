@@ -16,13 +16,9 @@ import statistics
 import sys
 import time
 
+from cognition.percentile import percentile
 from cognition.personality import STUDY_PERSONALITIES
 from cognition.play import build_game
-
-
-def _percentile(values: list[float], q: float) -> float:
-    ordered = sorted(values)
-    return ordered[min(len(ordered) - 1, max(0, round(q * (len(ordered) - 1))))]
 
 
 def game_decisions(quick: bool = False) -> dict[str, float]:
@@ -47,7 +43,7 @@ def game_decisions(quick: bool = False) -> dict[str, float]:
                 per_step.append(elapsed / max(steps, 1))
     return {
         "game_decision_s": round(statistics.mean(per_game), 4),
-        "game_decision_p95_s": round(_percentile(per_game, 0.95), 4),
+        "game_decision_p95_s": round(percentile(per_game, 0.95), 4),
         "game_decision_cpu_s": round(statistics.mean(per_game_cpu), 4),
         "game_decision_ms_per_step": round(1000 * statistics.mean(per_step), 3),
         "game_decision_games": float(len(per_game)),

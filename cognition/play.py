@@ -12,15 +12,15 @@ from __future__ import annotations
 
 import argparse
 import json
-import random
 import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TextIO
 
+from cognition.assembly import DispatcherEdges, build_dispatcher
 from cognition.clock import SimClock
-from cognition.dispatcher import Dispatcher, DispatcherConfig
+from cognition.dispatcher import Dispatcher
 from cognition.events import EndEvent, Event
 from cognition.parameters import ParameterGenerator
 from cognition.personality import Personality, PersonalityError
@@ -30,10 +30,10 @@ from cognition.prospection import (
     PlannerEngine,
     PlannerError,
     PlannerTimeoutError,
-    Prospection,
     get_engine,
 )
 from cognition.prospection.engines import ERR_ENGINE, ERR_TIMEOUT
+from cognition.seeds import stream
 from cognition.sim_user import SimulatedUser
 from cognition.text_embodiment import TextEmbodiment
 
@@ -80,11 +80,6 @@ def reproducible_engine(planner: str | PlannerEngine) -> PlannerEngine:
     if planner.lower() == "kairos":
         return ReproducibleKairosEngine()
     return get_engine(planner)
-
-
-def stream(seed: int, name: str) -> random.Random:
-    """An independent, reproducible random stream per component (str seeds hash with SHA-512)."""
-    return random.Random(f"{seed}:{name}")
 
 
 @dataclass
@@ -142,32 +137,21 @@ def build_game(
         if on_event is not None:
             on_event(event)
 
-    prospection = Prospection(
-        personality, verbal=verbal, rng=stream(seed, "prospection"),
-        engine=reproducible_engine(planner) if reproducible else planner)
     on_plan = None
     if pddl_dir is not None:
         directory = Path(pddl_dir)
         counter = iter(range(1, 10_000))
 
         def on_plan(plan: Plan) -> None:
-            prospection.write_files(plan, directory, stem=f"plan{next(counter):03d}")
+            dispatcher.prospection.write_files(plan, directory, stem=f"plan{next(counter):03d}")
 
-    dispatcher = Dispatcher(
-        personality=personality,
-        verbal=verbal,
-        embodiment=embodiment,
-        human=user,
-        perception=user,
-        prospection=prospection,
+    edges = DispatcherEdges(
+        embodiment=embodiment, human=user, perception=user,
         generator=generator if generator is not None else RuleBasedGenerator(),
-        sentences=sentence_generator,
-        rng=stream(seed, "dispatcher"),
-        clock=clock,
-        emit=emit,
-        config=DispatcherConfig(language=language),
-        on_plan=on_plan,
+        sentences=sentence_generator, clock=clock, emit=emit, language=language, on_plan=on_plan,
     )
+    dispatcher = build_dispatcher(personality, verbal=verbal, seed=seed, edges=edges,
+                                  engine=reproducible_engine(planner) if reproducible else planner)
     return Game(dispatcher=dispatcher, embodiment=embodiment, user=user, clock=clock,
                 events=events)
 

@@ -23,9 +23,11 @@ class StudyappConfig(AppConfig):
     default_auto_field = "django.db.models.BigAutoField"
 
     def ready(self) -> None:
-        """Roles are data the app relies on (a flush must not lose them); questionnaires need our session rules."""
+        """Roles are data the app relies on (a flush must not lose them); questionnaires need our session rules;
+        the tasks are registered by name, so services find them through ``infra.queue`` in every process."""
         from questionnaires import host
-        from studyapp.questionnaire_host import StudyQuestionnaireHost
+        from studyapp import tasks  # noqa: F401 - registers the Celery tasks
+        from studyapp.journey.questionnaire_host import StudyQuestionnaireHost
 
         post_migrate.connect(ensure_roles, sender=self, dispatch_uid="studyapp.ensure_roles")
         host.register(StudyQuestionnaireHost())

@@ -5,18 +5,18 @@ from __future__ import annotations
 from channels.routing import URLRouter
 from django.urls import path, re_path
 
-from studyapp import consumers
+from studyapp.live import consumers
 
 
 def http_routes(django_app: object) -> object:
     """HTTP goes to Django, except the 3D viewer proxy, which answers before Django does."""
-    from studyapp.viewer_proxy import viewer_proxy
+    from studyapp.live.viewer_proxy import viewer_proxy
 
     return URLRouter([re_path(r"^p/[^/]+/viewer", viewer_proxy), re_path(r"", django_app)])
 
 
 def _viewer_ws() -> object:
-    from studyapp.viewer_proxy import viewer_proxy
+    from studyapp.live.viewer_proxy import viewer_proxy
 
     return viewer_proxy
 

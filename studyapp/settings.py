@@ -11,7 +11,7 @@ import secrets
 
 import dj_database_url
 
-from studyapp.services_config import BASE_DIR, redis_endpoint, var_dir
+from studyapp.infra.config import BASE_DIR, redis_endpoint, var_dir
 
 VAR_DIR = var_dir()
 

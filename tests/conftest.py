@@ -47,7 +47,7 @@ def observer(make_user):
 @pytest.fixture
 def paper_study(db):
     """The paper's design, open for enrollment."""
-    from studyapp import services
+    from studyapp.design import services
     from studyapp.models import Study
 
     return services.study_create(name="Paper", slug="paper", seed=7, status=Study.Status.OPEN)
@@ -65,7 +65,7 @@ def embedded_redis() -> Iterator[Path | None]:
     """The settings' own Redis (bundled server under settings.VAR_DIR) for in-process code that sends events."""
     from django.conf import settings
 
-    from studyapp.stack import Stack
+    from studyapp.infra.stack import Stack
 
     stack = Stack(env={**os.environ, "PERSONALAB_VAR_DIR": str(settings.VAR_DIR)})
     try:

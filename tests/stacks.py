@@ -1,6 +1,6 @@
 """A private PersonaLab stack for integration tests: its own var/ (SQLite file, Redis socket, models),
 the bundled Redis, a Celery worker and daphne as subprocesses — what ``make run`` starts, via the
-same ``studyapp.stack.Stack``. The researcher's database and the machine's Redis are never used.
+same ``studyapp.infra.stack.Stack``. The researcher's database and the machine's Redis are never used.
 """
 
 from __future__ import annotations
@@ -69,7 +69,7 @@ def private_stack(var: Path, *, env: Mapping[str, str] | None = None, concurrenc
                   train_generator: bool = False, worker_timeout: float = 60.0) -> Iterator[LiveStack]:
     """Migrate, optionally train a quick Personality Generator (so sessions use the model, not the
     rule-based fallback), start Redis, one worker (`concurrency` processes) and daphne; stop all."""
-    from studyapp.stack import Stack  # it reads the var dir from ``env``: os.environ stays untouched
+    from studyapp.infra.stack import Stack  # it reads the var dir from ``env``: os.environ stays untouched
 
     full = {k: v for k, v in os.environ.items() if k not in ("DATABASE_URL", "REDIS_URL")}
     full.update(PERSONALAB_VAR_DIR=str(var), PYTHONPATH=str(ROOT), DJANGO_SETTINGS_MODULE="studyapp.settings",

@@ -14,12 +14,8 @@ from pathlib import Path
 
 from cognition.actions import CATALOGUE
 from cognition.generator.store import DEFAULT_MODEL_DIR, MANIFEST_FILE, model_available
+from cognition.percentile import percentile
 from cognition.personality import Personality
-
-
-def _percentile(values: list[float], q: float) -> float:
-    ordered = sorted(values)
-    return ordered[min(len(ordered) - 1, int(round(q * (len(ordered) - 1))))]
 
 
 def measure_latency(model_dir: Path, *, samples: int, seed: int = 0) -> dict[str, float]:
@@ -56,9 +52,9 @@ def measure_latency(model_dir: Path, *, samples: int, seed: int = 0) -> dict[str
         cached.append((time.perf_counter() - started) * 1000)
     return {
         "generator_p50_ms_uncached": round(statistics.median(uncached), 3),
-        "generator_p95_ms_uncached": round(_percentile(uncached, 0.95), 3),
-        "generator_p95_ms_uncached_cpu": round(_percentile(uncached_cpu, 0.95), 3),
-        "generator_p95_ms_cached": round(_percentile(cached, 0.95), 4),
+        "generator_p95_ms_uncached": round(percentile(uncached, 0.95), 3),
+        "generator_p95_ms_uncached_cpu": round(percentile(uncached_cpu, 0.95), 3),
+        "generator_p95_ms_cached": round(percentile(cached, 0.95), 4),
     }
 
 

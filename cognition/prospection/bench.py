@@ -13,6 +13,7 @@ import time
 from collections.abc import Iterator
 from dataclasses import dataclass, replace
 
+from cognition.percentile import percentile
 from cognition.perception.user_state import ATTENTIONS, EMOTIONS, UserState
 from cognition.personality import STUDY_PERSONALITIES, Personality
 from cognition.prospection.comfort import Comfort
@@ -73,12 +74,6 @@ def _advance(state: PlanningState, action_id: str, correction: bool,
     return new
 
 
-def _percentile(values: list[float], q: float) -> float:
-    ordered = sorted(values)
-    index = min(len(ordered) - 1, max(0, round(q * (len(ordered) - 1))))
-    return ordered[index]
-
-
 def _states(personalities: tuple[Personality, ...], seeds: int) -> list[
         tuple[Personality, bool, PlanningState]]:
     """Mid-game states: every decision of a rollout except the opening plan."""
@@ -121,9 +116,9 @@ def run_bench(quick: bool = False) -> dict[str, float]:
     enhsp_ms, _ = _time(EnhspEngine(), sample, seed=7)
     return {
         "planner_p50_ms_kairos": round(statistics.median(kairos_ms), 3),
-        "planner_p95_ms_kairos": round(_percentile(kairos_ms, 0.95), 3),
-        "planner_p95_ms_enhsp": round(_percentile(enhsp_ms, 0.95), 3),
-        "planner_p95_cpu_ms_kairos": round(_percentile(kairos_cpu, 0.95), 3),
+        "planner_p95_ms_kairos": round(percentile(kairos_ms, 0.95), 3),
+        "planner_p95_ms_enhsp": round(percentile(enhsp_ms, 0.95), 3),
+        "planner_p95_cpu_ms_kairos": round(percentile(kairos_cpu, 0.95), 3),
         "planner_replans_kairos": float(len(kairos_ms)),
         "planner_solves_enhsp": float(len(enhsp_ms)),
     }

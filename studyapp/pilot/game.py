@@ -1,6 +1,6 @@
 """One pilot game: the real Dispatcher, planner, generator and (headless) arm, with a bot as the human.
 
-The same edges as a live session (``session_runner``), except that the human and the camera are a
+The same edges as a live session (``live.runner``), except that the human and the camera are a
 ``SimulatedParticipant`` and time is simulated, so a paper-sized pilot runs in minutes; events are
 stored through the same ``EventSink`` as live sessions, so exports and reports cannot tell the
 difference except by the participant's ``pilot`` flag.
@@ -11,21 +11,16 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass, field
 
+from cognition.assembly import DispatcherEdges, build_dispatcher
 from cognition.clock import SimClock
 from cognition.events import Event
 from cognition.personality import Personality
-from studyapp import live_services
+from cognition.play import reproducible_engine
+from studyapp.live import lifecycle
+from studyapp.live.runner.config import LiveConfig
+from studyapp.live.runner.edges import EventSink, build_embodiment, build_sentences, shared_generator, start_payload
 from studyapp.models import Session
 from studyapp.pilot.bot import SimulatedParticipant
-from studyapp.session_runner import (
-    EventSink,
-    LiveConfig,
-    build_embodiment,
-    build_sentences,
-    shared_generator,
-    start_payload,
-    stream,
-)
 
 #: pilots step the arm's physics at 30 Hz (the same trajectories, coarser steps; blocks held by the
 #: grasp still step at 120 Hz): ~6x fewer steps than a live session, same board outcomes
@@ -57,10 +52,6 @@ class _BotSink(EventSink):
 
 def play_pilot_game(*, session: Session, bot: SimulatedParticipant, config: LiveConfig | None = None) -> GameResult:
     """Play a running session to its end with the bot; the session then waits for its questionnaire."""
-    from cognition.dispatcher import Dispatcher, DispatcherConfig
-    from cognition.play import reproducible_engine
-    from cognition.prospection import Prospection
-
     # Headless and as fast as the machine allows: nobody watches a pilot, time is simulated.
     config = config or dataclasses.replace(LiveConfig.from_env(), viewer=False, realtime=False,
                                            physics_hz=PILOT_PHYSICS_HZ, memo_board=True)
@@ -76,25 +67,22 @@ def play_pilot_game(*, session: Session, bot: SimulatedParticipant, config: Live
     embodiment, name = build_embodiment(config, seed, None)
     if hasattr(embodiment, "clock"):
         embodiment.clock = clock
-    prospection = Prospection(personality, verbal=verbal, engine=reproducible_engine(config.planner),
-                              rng=stream(seed, "prospection"))
-    dispatcher = Dispatcher(
-        personality=personality, verbal=verbal, embodiment=embodiment, human=bot, perception=bot,
-        prospection=prospection, generator=shared_generator(),
-        sentences=build_sentences(verbal, seed, sink.llm_failure), rng=stream(seed, "dispatcher"),
-        clock=clock, emit=sink, config=DispatcherConfig(language=study.language),
-    )
+    edges = DispatcherEdges(embodiment=embodiment, human=bot, perception=bot, generator=shared_generator(),
+                            sentences=build_sentences(verbal, seed, sink.llm_failure), clock=clock, emit=sink,
+                            language=study.language)
+    dispatcher = build_dispatcher(personality, verbal=verbal, seed=seed, edges=edges,
+                                  engine=reproducible_engine(config.planner))
     try:
         embodiment.setup()
         embodiment.reset(seed)
         dispatcher.start()
         assert dispatcher.comfort is not None
         sink.session_event("start", start_payload(session=session, personality=personality, verbal=verbal,
-                                                  prospection=prospection, comfort=dispatcher.comfort,
+                                                  prospection=dispatcher.prospection, comfort=dispatcher.comfort,
                                                   resumed=False, embodiment=name))
         end = dispatcher.run()
     finally:
         embodiment.close()
-    live_services.session_game_over(session_id=session.pk, t=clock())
+    lifecycle.session_game_over(session_id=session.pk, t=clock())
     return GameResult(board=end.board, valid=end.valid, events=sink.count, sim_seconds=clock(),
                       timings=dict(getattr(embodiment, "timings", {})))

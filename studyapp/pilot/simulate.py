@@ -9,7 +9,6 @@ services, and finally the report is generated from the stored rows (pilot data i
 from __future__ import annotations
 
 import multiprocessing as mp
-import random
 import time
 from collections import Counter
 from collections.abc import Callable
@@ -17,6 +16,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from cognition.seeds import stream
+from studyapp.journey.sessions import session_start
 from studyapp.pilot.bot import BotProfile
 
 Progress = Callable[[float, str], None]
@@ -56,13 +57,14 @@ class PilotResult:
 
 def pilot_participant(study_id: int, index: int, seed: int, profile: BotProfile) -> dict[str, Any]:
     """One simulated participant from enrollment to the last questionnaire."""
-    from studyapp import participant_services, services
+    from studyapp.design import services
+    from studyapp.journey import consent as participant_services
     from studyapp.models import Study
     from studyapp.pilot.answers import answer_questionnaires
     from studyapp.pilot.bot import SimulatedParticipant
     from studyapp.pilot.game import play_pilot_game
 
-    rng = random.Random(f"{seed}:{index}")
+    rng = stream(seed, str(index))
     bot = SimulatedParticipant(rng, profile=profile)
     times: Counter[str] = Counter()
     t0 = time.perf_counter()
@@ -76,7 +78,7 @@ def pilot_participant(study_id: int, index: int, seed: int, profile: BotProfile)
     sessions = list(p.sessions.order_by("index"))
     for s in sessions:
         t0 = time.perf_counter()
-        services.session_start(session=s)
+        session_start(session=s)
         game = play_pilot_game(session=s, bot=bot)
         valid += game.valid
         times["games"] += time.perf_counter() - t0
@@ -111,7 +113,7 @@ def simulate_study(
         raise ValueError(ERR_PARTICIPANTS.format(n=participants))
     if not 1 <= workers <= 16:
         raise ValueError(ERR_WORKERS.format(n=workers))
-    from studyapp.session_runner import generator_label, shared_generator
+    from studyapp.live.runner.edges import generator_label, shared_generator
 
     profile = profile or BotProfile()
     result = PilotResult(generator=generator_label(shared_generator()))
@@ -151,7 +153,7 @@ def simulate_study(
 
 
 def _report(study: Any, out_dir: Path) -> None:
-    from studyapp.analysis.report import generate_report
-    from studyapp.report_input import report_input
+    from studyapp.data.analysis.report import generate_report
+    from studyapp.data.report_input import report_input
 
     generate_report(report_input(study=study, include_pilot=True), out_dir)

@@ -6,8 +6,10 @@ from django.core.paginator import Paginator
 from django.http import Http404, HttpRequest, HttpResponse
 from django.shortcuts import render
 
-from studyapp import audit_selectors, roles, selectors
-from studyapp.data_forms import AuditFilterForm
+from studyapp import roles
+from studyapp.audit import selectors as audit_selectors
+from studyapp.data.forms import AuditFilterForm
+from studyapp.design import selectors
 from studyapp.errors import StudyError
 
 PER_PAGE = 100

@@ -10,8 +10,10 @@ from django.shortcuts import redirect, render
 from django.urls import reverse
 from django.views.decorators.http import require_POST
 
-from studyapp import coding_selectors, coding_services, roles
-from studyapp.data_forms import AssignForm, CodeForm, CodingViewForm
+from studyapp import roles
+from studyapp.data.coding import selectors as coding_selectors
+from studyapp.data.coding import services as coding_services
+from studyapp.data.forms import AssignForm, CodeForm, CodingViewForm
 from studyapp.errors import StudyError
 from studyapp.models import CodebookEntry, Session, Study
 from studyapp.views.common import study_or_404

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from django.http import Http404
 
-from studyapp import selectors
+from studyapp.design import selectors
 from studyapp.errors import StudyError
 from studyapp.models import Study
 

@@ -10,11 +10,12 @@ from django.views.decorators.http import require_POST
 
 from questionnaires import selectors as q_selectors
 from questionnaires.instruments import researcher_label
-from studyapp import roles, selectors, services
+from studyapp import roles
+from studyapp.design import selectors, services
+from studyapp.design.forms import EnrollForm, StudyCreateForm
+from studyapp.design.services import PAPER_CONDITIONS
 from studyapp.errors import StudyError
-from studyapp.forms import EnrollForm, StudyCreateForm
 from studyapp.models import Study
-from studyapp.services import PAPER_CONDITIONS
 from studyapp.views.common import study_or_404
 
 

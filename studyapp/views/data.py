@@ -10,8 +10,9 @@ from django.shortcuts import redirect, render
 from django.urls import reverse
 from django.views.decorators.http import require_GET, require_POST
 
-from studyapp import jobs, roles
-from studyapp.data_forms import ExportJobForm, PilotJobForm, ReportJobForm
+from studyapp import roles
+from studyapp.data import jobs
+from studyapp.data.forms import ExportJobForm, PilotJobForm, ReportJobForm
 from studyapp.models import Study
 from studyapp.views.common import study_or_404
 

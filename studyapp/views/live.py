@@ -6,7 +6,8 @@ from django.http import Http404, HttpRequest, HttpResponse
 from django.views.decorators.http import require_GET
 
 from cognition.parameters import BehaviourParameters
-from studyapp import live_selectors
+from studyapp.journey.selectors import participant_by_token
+from studyapp.live import selectors as live_selectors
 
 WAV_UNAVAILABLE = "The recorded voice is not available on this server; the text is shown instead."
 
@@ -16,7 +17,7 @@ def speech_wav(request: HttpRequest, token: str, seq: int) -> HttpResponse:
     """espeak-ng's rendering of a stored sentence, for browsers without a speech voice."""
     from cognition.speech.voice import SpeechSynthesisError, synthesize_wav
 
-    participant = live_selectors.participant_by_token(token=token)
+    participant = participant_by_token(token=token)
     if participant is None:
         raise Http404
     event = live_selectors.speech_event_of_participant(participant=participant, seq=seq)

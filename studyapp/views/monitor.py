@@ -11,8 +11,9 @@ from __future__ import annotations
 from django.http import Http404, HttpRequest, HttpResponse
 from django.shortcuts import render
 
-from studyapp import live_selectors, roles
-from studyapp.live_services import ATTENTIONS, EMOTIONS
+from studyapp import roles
+from studyapp.live import selectors as live_selectors
+from studyapp.live.inputs import ATTENTIONS, EMOTIONS
 
 
 @roles.role_required(roles.can_watch)

@@ -26,9 +26,11 @@ from questionnaires.errors import QuestionnaireError
 from questionnaires.forms import ConsentForm, DemographicsForm
 from questionnaires.instruments import get_instrument
 from questionnaires.models import Response
-from studyapp import participant_services, selectors
+from studyapp.design import selectors
 from studyapp.errors import StudyError
-from studyapp.journey import Position, Step, participant_position
+from studyapp.journey import consent as participant_services
+from studyapp.journey.position import Position, Step, participant_position
+from studyapp.journey.selectors import participant_by_token
 from studyapp.models import Participant
 
 UNKNOWN_LINK = "This link is not valid. Please check it, or contact the researcher who sent it."
@@ -43,7 +45,7 @@ def participant_view(view: ParticipantView) -> Callable[..., HttpResponse]:
 
     @wraps(view)
     def wrapped(request: HttpRequest, token: str, *args: Any, **kwargs: Any) -> HttpResponse:
-        participant = selectors.participant_by_token(token=token)
+        participant = participant_by_token(token=token)
         if participant is None:
             return render(request, "studyapp/participant/unknown_link.html", {"message": UNKNOWN_LINK}, status=404)
         translation.activate(participant.study.language)

@@ -14,8 +14,10 @@ from questionnaires import services as q_services
 from questionnaires.errors import QuestionnaireError
 from questionnaires.forms import ExcludeForm
 from questionnaires.models import Response
-from studyapp import roles, services
+from studyapp import roles
 from studyapp.errors import StudyError
+from studyapp.journey.sessions import session_start
+from studyapp.live import lifecycle as live_services
 from studyapp.models import Participant, Session, Study
 from studyapp.views.common import study_or_404
 
@@ -95,8 +97,8 @@ def session_game_done(request: HttpRequest, slug: str, code: str, index: int) ->
         raise Http404("No such session.")
     try:
         if session.status == Session.Status.SCHEDULED:
-            session = services.session_start(session=session)
-        services.session_finish_game(session=session, actor=request.user)
+            session = session_start(session=session)
+        live_services.session_finish_game(session=session, actor=request.user)
     except StudyError as exc:
         messages.error(request, exc.message)
     else:

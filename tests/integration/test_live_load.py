@@ -18,8 +18,8 @@ from typing import Any
 
 import pytest
 
-from studyapp.live_load import check, run_bots
-from studyapp.pilot.ws_bot import WsBotConfig
+from studyapp.bench.live_load import check, run_bots
+from studyapp.bench.ws_bot import WsBotConfig
 from tests.stacks import LiveStack, private_stack
 
 pytestmark = pytest.mark.integration
@@ -30,8 +30,8 @@ GAME_TIMEOUT_S = float(os.environ.get("PERSONALAB_LIVE_LOAD_TIMEOUT_S", "600"))
 
 
 def script(stack: LiveStack, *args: str) -> Any:
-    """Run ``studyapp.live_load`` on the stack's database; its last line is JSON."""
-    return json.loads(stack.run(["-m", "studyapp.live_load", *args], timeout=600).stdout.strip().splitlines()[-1])
+    """Run ``studyapp.bench.live_load`` on the stack's database; its last line is JSON."""
+    return json.loads(stack.run(["-m", "studyapp.bench.live_load", *args], timeout=600).stdout.strip().splitlines()[-1])
 
 
 @pytest.fixture(scope="module")

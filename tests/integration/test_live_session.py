@@ -45,7 +45,7 @@ def live(tmp_path_factory) -> Iterator[LiveStack]:
 
 ENROLL = """
 from django.utils import timezone
-from studyapp import services
+from studyapp.design import services
 from studyapp.models import Study, Session
 slug = {slug!r}
 study = Study.objects.filter(slug=slug).first() or services.study_create(
@@ -59,7 +59,7 @@ out = {{"token": p.token, "session": s.pk, "verbal": p.condition.verbal}}
 
 EVENTS = """
 from studyapp.models import Session, SessionEvent
-from studyapp import event_schema
+from studyapp.live import events as event_schema
 s = Session.objects.get(pk={sid})
 rows = list(SessionEvent.objects.filter(session=s).order_by("seq").values("seq", "attempt", "kind", "payload"))
 for r in rows:
@@ -230,7 +230,7 @@ def test_killed_worker_leaves_an_interrupted_session_that_restarts(live):
 
     live.py(f"""
 from django.contrib.auth.models import User, Group
-from studyapp import live_services
+from studyapp.live import lifecycle as live_services
 u = User.objects.create_user('kira', password='pw-for-tests-123'); u.groups.add(Group.objects.get(name='wizard'))
 live_services.session_restart(session_id={who['session']}, actor=u)
 out = True

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from studyapp.load import run_users
+from studyapp.bench.load import run_users
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -20,7 +20,7 @@ USERS = int(os.environ.get("PERSONALAB_LOAD_USERS", "50"))
 
 
 def _script(live_stack, *args: str) -> object:
-    out = subprocess.run([sys.executable, "-m", "studyapp.load", *args], cwd=ROOT, env=live_stack.env,
+    out = subprocess.run([sys.executable, "-m", "studyapp.bench.load", *args], cwd=ROOT, env=live_stack.env,
                          capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stderr[-2000:]
     return json.loads(out.stdout.strip().splitlines()[-1])

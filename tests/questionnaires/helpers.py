@@ -5,9 +5,9 @@ from __future__ import annotations
 
 def make_study(slug: str = "small", language: str = "en", sessions: int = 2, instruments: tuple[str, ...] = ()):
     """A small open study (1 condition, ``sessions`` sessions, 2 personalities) in ``language``."""
-    from studyapp import services
+    from studyapp.design import services
+    from studyapp.design.services import ConditionSpec, PersonalitySpec
     from studyapp.models import Study
-    from studyapp.services import ConditionSpec, PersonalitySpec
 
     study = services.study_create(
         name=f"Study {slug}", slug=slug, language=language, status=Study.Status.OPEN, seed=3,
@@ -25,16 +25,18 @@ def make_study(slug: str = "small", language: str = "en", sessions: int = 2, ins
 
 def finish_game(participant, index: int):
     """What the experimenter's "mark game done" does."""
-    from studyapp import services
+    from studyapp.journey.sessions import session_start
+    from studyapp.live import lifecycle as live_services
 
     session = participant.sessions.get(index=index)
-    session = services.session_start(session=session)
-    return services.session_finish_game(session=session)
+    session = session_start(session=session)
+    return live_services.session_finish_game(session=session)
 
 
 def enroll(study, *, code: str | None = None, ready: bool = True, game_done: bool = True):
     """Enroll a participant, optionally consented with demographics and its first game done."""
-    from studyapp import participant_services, services
+    from studyapp.design import services
+    from studyapp.journey import consent as participant_services
 
     p = services.participant_enroll(study=study, code=code)
     if ready:

@@ -33,6 +33,6 @@ def test_questionnaires_never_import_the_study_app():
 
 def test_the_study_app_registers_itself_as_the_questionnaires_host():
     from questionnaires import host
-    from studyapp.questionnaire_host import StudyQuestionnaireHost
+    from studyapp.journey.questionnaire_host import StudyQuestionnaireHost
 
     assert isinstance(host.host(), StudyQuestionnaireHost)

@@ -291,7 +291,7 @@ def test_speed_flags_refresh_judges_early_responses_too(study, enroll):
 
 
 def test_score_rows_follow_the_report_layout(study, enroll, researcher):
-    from studyapp.analysis.schema import SCORES_WIDE_COLUMNS
+    from studyapp.data.analysis.schema import SCORES_WIDE_COLUMNS
 
     p = enroll(study)
     s = p.sessions.get(index=1)

@@ -6,7 +6,10 @@ import random
 
 from questionnaires import services as q
 from questionnaires.instruments import get_instrument
-from studyapp import participant_services, services
+from studyapp.design import services
+from studyapp.journey import consent as participant_services
+from studyapp.journey.sessions import session_start
+from studyapp.live import lifecycle as live_services
 from studyapp.models import Participant, Study
 
 OPEN_TEXTS = ("The robot was slow and precise.", "It was fast, friendly and chatty.",
@@ -16,8 +19,8 @@ OPEN_TEXTS = ("The robot was slow and precise.", "It was fast, friendly and chat
 def complete_session(participant: Participant, session, rng: random.Random, *, attention: int = 5,
                      text: str | None = None) -> None:
     """Play (start, finish) and answer one session through the services a participant uses."""
-    services.session_start(session=session)
-    services.session_finish_game(session=session)
+    session_start(session=session)
+    live_services.session_finish_game(session=session)
     bfi = get_instrument("bfi10")
     answers = [q.AnswerInput(item.id, attention if item.is_attention else rng.randint(1, 5), 1500 + rng.randint(0, 500))
                for item in bfi.items]

@@ -49,7 +49,7 @@ def test_role_matrix(client, make_user, paper_study, role, can_create, can_enrol
     assert Participant.objects.filter(code="Z9").exists() is can_enroll
     if not can_enroll:
         assert resp.status_code == 403
-        from studyapp import services
+        from studyapp.design import services
         services.participant_enroll(study=paper_study, code="Z9")
     page = client.get(reverse("dashboard:participant_list", args=["paper"])).content.decode()
     token = Participant.objects.get(code="Z9").token
@@ -108,7 +108,7 @@ def test_create_study_without_the_bfi_is_refused_in_words(client, researcher):
 
 
 def test_enroll_shows_link_and_full_study_says_so(client, researcher, db):
-    from studyapp import services
+    from studyapp.design import services
 
     services.study_create(name="Tiny", slug="tiny", participants_per_condition=1, status="open")
     client.force_login(researcher)
@@ -143,7 +143,7 @@ def test_participant_list_costs_the_same_queries_for_4_or_16_participants(client
     from django.db import connection
     from django.test.utils import CaptureQueriesContext
 
-    from studyapp import services
+    from studyapp.design import services
 
     client.force_login(researcher)
     url = reverse("dashboard:participant_list", args=["paper"])

@@ -9,7 +9,8 @@ import zipfile
 import pytest
 from django.urls import reverse
 
-from studyapp import jobs, tasks
+from studyapp import tasks
+from studyapp.data import jobs
 from studyapp.models import AuditEntry
 from tests.studyapp.data_helpers import collect
 
@@ -99,7 +100,7 @@ def test_export_job_zip_download(study, researcher, client, eager):
 
 
 def test_job_without_js_redirects_and_other_study_is_404(study, researcher, client, eager):
-    from studyapp import services
+    from studyapp.design import services
     from studyapp.models import Study
 
     client.force_login(researcher)
@@ -172,7 +173,7 @@ def test_broker_down_is_a_failed_job_not_a_500(study, researcher, client, settin
 def test_every_data_action_lands_in_the_audit_log(study, researcher, client, eager):
     from questionnaires import services as q
     from questionnaires.models import Response
-    from studyapp import coding_services
+    from studyapp.data.coding import services as coding_services
     from studyapp.models import Session
 
     q.response_exclude(response=Response.objects.filter(session__participant__code="P001").first(),

@@ -21,10 +21,10 @@ PARTS: dict[str, str] = {
     "generator": "cognition.generator.bench",
     "sim": "robot.bench",
     "perception": "cognition.perception.bench",
-    "live": "studyapp.live_bench",
-    "report": "studyapp.analysis.bench",
-    "pilot": "studyapp.pilot_bench",
-    "pages": "studyapp.page_bench",
+    "live": "studyapp.bench.live",
+    "report": "studyapp.bench.report",
+    "pilot": "studyapp.bench.pilot",
+    "pages": "studyapp.bench.pages",
 }
 
 

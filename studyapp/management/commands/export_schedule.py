@@ -8,7 +8,7 @@ from typing import Any
 
 from django.core.management.base import BaseCommand, CommandError, CommandParser
 
-from studyapp import selectors
+from studyapp.design import selectors
 from studyapp.errors import StudyError
 
 COLUMNS = ["participant", "condition", "session_index", "personality", "w_c", "w_e", "w_a"]

@@ -7,10 +7,11 @@ from typing import Any
 
 from django.core.management.base import BaseCommand, CommandError, CommandParser
 
-from studyapp import selectors, services
+from studyapp.audit import services as audit
+from studyapp.data.export.rows import ExportOptions
+from studyapp.data.export.writers import directory_hash, export_study
+from studyapp.design import selectors
 from studyapp.errors import StudyError
-from studyapp.export.rows import ExportOptions
-from studyapp.export.writers import directory_hash, export_study
 
 
 class Command(BaseCommand):
@@ -34,7 +35,7 @@ class Command(BaseCommand):
         opts = ExportOptions(include_pilot=include_pilot, include_excluded=include_excluded)
         counts = export_study(study=obj, out_dir=out, options=opts)
         digest = directory_hash(out)
-        services.audit_record(actor="command:export_study", action="export", study=obj, target=str(out),
+        audit.audit_record(actor="command:export_study", action="export", study=obj, target=str(out),
                               details={"include_pilot": include_pilot, "include_excluded": include_excluded,
                                        "rows": counts}, data=digest)
         for name, n in counts.items():

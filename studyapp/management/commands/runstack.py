@@ -12,9 +12,9 @@ from django.contrib.auth.models import Group
 from django.core.management import call_command
 from django.core.management.base import BaseCommand, CommandParser
 
+from studyapp.infra.stack import Stack
 from studyapp.models import Study
 from studyapp.roles import RESEARCHER
-from studyapp.stack import Stack
 
 
 def ensure_experimenter(stdout: Any) -> None:

@@ -6,7 +6,7 @@ from typing import Any
 
 from django.core.management.base import BaseCommand, CommandParser
 
-from studyapp.stack import Stack
+from studyapp.infra.stack import Stack
 
 
 class Command(BaseCommand):

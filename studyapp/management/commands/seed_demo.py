@@ -6,7 +6,7 @@ from typing import Any
 
 from django.core.management.base import BaseCommand, CommandError, CommandParser
 
-from studyapp import services
+from studyapp.design import services
 from studyapp.errors import StudyError
 from studyapp.models import Study
 

@@ -9,11 +9,12 @@ from django.conf import settings
 from django.core.management.base import BaseCommand, CommandError, CommandParser
 
 from questionnaires.errors import QuestionnaireError
-from studyapp import selectors, services
+from studyapp.audit import services as audit
+from studyapp.design import selectors
 from studyapp.errors import StudyError
+from studyapp.infra.stack import Stack
 from studyapp.pilot.bot import BotProfile
 from studyapp.pilot.simulate import simulate_study
-from studyapp.stack import Stack
 
 WARN_NO_MODEL = ("warning: no trained Personality Generator was found, so this pilot's robot follows the "
                  "rule-based mapping, not the fine-tuned model a real session uses. Train it once with "
@@ -48,7 +49,7 @@ class Command(BaseCommand):
                            ("error-rate", error_rate)):
             if not 0 <= rate <= 1:
                 raise CommandError(f"--{name} must be between 0 and 1 (got {rate}).")
-        from studyapp.session_runner import generator_label, shared_generator
+        from studyapp.live.runner.edges import generator_label, shared_generator
 
         if generator_label(shared_generator()).startswith("rules"):
             self.stderr.write(WARN_NO_MODEL)
@@ -64,7 +65,7 @@ class Command(BaseCommand):
             raise CommandError(getattr(exc, "message", str(exc))) from exc
         finally:
             stack.stop()  # only what this command started (nothing when `make run` is up)
-        services.audit_record(actor="command:simulate_study", action="pilot", study=obj, target=study,
+        audit.audit_record(actor="command:simulate_study", action="pilot", study=obj, target=study,
                               details=result.summary())
         for key, value in result.summary().items():
             self.stdout.write(f"{key}: {value}")

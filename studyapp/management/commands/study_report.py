@@ -7,7 +7,8 @@ from typing import Any
 
 from django.core.management.base import BaseCommand, CommandError, CommandParser
 
-from studyapp import jobs, selectors
+from studyapp.data import jobs
+from studyapp.design import selectors
 from studyapp.errors import StudyError
 
 

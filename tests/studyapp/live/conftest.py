@@ -17,7 +17,7 @@ def _redis_server(tmp_path_factory):
 @pytest.fixture
 def redis(_redis_server, monkeypatch):
     """live_state talks to a private, emptied Redis."""
-    from studyapp import live_state
+    from studyapp.live import state as live_state
 
     _redis_server.flushall()
     monkeypatch.setattr(live_state, "client", lambda: _redis_server)
@@ -26,7 +26,7 @@ def redis(_redis_server, monkeypatch):
 
 @pytest.fixture
 def small_study(db):
-    from studyapp import services
+    from studyapp.design import services
     from studyapp.models import Study
 
     return services.study_create(name="Small", slug="small", seed=5, status=Study.Status.OPEN,
@@ -37,7 +37,7 @@ def small_study(db):
 def participant(small_study):
     from django.utils import timezone
 
-    from studyapp import services
+    from studyapp.design import services
 
     p = services.participant_enroll(study=small_study)
     p.consent_at = timezone.now()
@@ -50,7 +50,7 @@ def participant(small_study):
 @pytest.fixture
 def sent(monkeypatch):
     """Capture what the events bus would send to the channel layer (after commit)."""
-    from studyapp import events_bus
+    from studyapp.live import bus as events_bus
 
     out: list[tuple[tuple[str, ...], dict]] = []
     monkeypatch.setattr(events_bus, "_send_now", lambda groups, message, wait: out.append((groups, message)))

@@ -10,7 +10,10 @@ from asgiref.sync import sync_to_async
 from channels.routing import URLRouter
 from channels.testing import WebsocketCommunicator
 
-from studyapp import consumers, live_services, live_state
+from studyapp.live import consumers, record
+from studyapp.live import inputs as live_inputs
+from studyapp.live import lifecycle as live_services
+from studyapp.live import state as live_state
 from studyapp.models import Session
 
 pytestmark = [pytest.mark.django_db(transaction=True), pytest.mark.anyio]
@@ -61,7 +64,7 @@ async def test_participant_hello_hides_the_personality_and_refuses_early_clicks(
     assert hello["session"]["personality"] == "" and hello["session"]["participant"] == ""
     await comm.send_json_to({"type": "move", "cell": 4})
     reply = await comm.receive_json_from()
-    assert reply == {"type": "notice", "kind": "move_refused", "cell": 4, "message": live_services.MOVE_NOT_RUNNING}
+    assert reply == {"type": "notice", "kind": "move_refused", "cell": 4, "message": live_inputs.MOVE_NOT_RUNNING}
     await comm.send_json_to({"type": "what"})
     assert (await comm.receive_json_from())["message"] == consumers.ERR_BAD_MESSAGE
     await comm.disconnect()
@@ -85,7 +88,7 @@ async def test_click_on_the_humans_turn_is_queued_and_acked(redis, participant, 
 async def test_reconnect_replays_everything_after_the_last_seq(redis, participant, sent):
     session = await sync_to_async(participant.sessions.get)()
     for i in range(3):
-        await sync_to_async(live_services.event_record)(session_id=session.pk, kind="reminder",
+        await sync_to_async(record.event_record)(session_id=session.pk, kind="reminder",
                                                        payload={"waited_s": float(i)}, t=float(i))
     comm = WebsocketCommunicator(app(), f"/ws/p/{participant.token}/session/")
     await comm.connect()
@@ -129,5 +132,5 @@ async def test_monitor_roles_watch_and_act(redis, participant, sent):
     ops = [c["op"] for c in live_state.pop_controls(session.pk)]
     assert ops == ["pause", "wizard"]
     await comm.send_json_to({"type": "control", "op": "wizard", "emotion": "bored"})
-    assert (await comm.receive_json_from())["message"] == live_services.BAD_WIZARD_STATE
+    assert (await comm.receive_json_from())["message"] == live_inputs.BAD_WIZARD_STATE
     await comm.disconnect()

@@ -5,9 +5,14 @@ from __future__ import annotations
 import pytest
 
 from cognition.embodiment import BoardObservation
-from studyapp import live_services, live_state
+from studyapp.live import inputs as live_inputs
+from studyapp.live import lifecycle as live_services
+from studyapp.live import record
+from studyapp.live import state as live_state
+from studyapp.live.runner.config import SessionStopped
+from studyapp.live.runner.controls import Controls
+from studyapp.live.runner.human import RedisHumanPlayer
 from studyapp.models import Session, SessionEvent
-from studyapp.session_runner import Controls, RedisHumanPlayer, SessionStopped
 
 
 class FakeWizard:
@@ -50,16 +55,16 @@ def test_frames_are_capped_and_controls_drained(redis):
 @pytest.mark.django_db
 def test_submit_refuses_what_cannot_be_a_move(redis, participant, sent):
     session = participant.sessions.get()
-    assert live_services.human_move_submit(session=session, cell=3).message == live_services.MOVE_NOT_RUNNING
+    assert live_inputs.human_move_submit(session=session, cell=3).message == live_inputs.MOVE_NOT_RUNNING
     session = _running(participant)
-    assert live_services.human_move_submit(session=session, cell=9).message == live_services.MOVE_BAD_CELL
-    assert live_services.human_move_submit(session=session, cell=True).message == live_services.MOVE_BAD_CELL
-    assert live_services.human_move_submit(session=session, cell=3).message == live_services.MOVE_NOT_YOUR_TURN
+    assert live_inputs.human_move_submit(session=session, cell=9).message == live_inputs.MOVE_BAD_CELL
+    assert live_inputs.human_move_submit(session=session, cell=True).message == live_inputs.MOVE_BAD_CELL
+    assert live_inputs.human_move_submit(session=session, cell=3).message == live_inputs.MOVE_NOT_YOUR_TURN
     live_state.set_state(session.pk, turn="human", board="R../.../...")
-    assert live_services.human_move_submit(session=session, cell=0).message == live_services.MOVE_CELL_TAKEN
-    assert live_services.human_move_submit(session=session, cell=4).accepted
+    assert live_inputs.human_move_submit(session=session, cell=0).message == live_inputs.MOVE_CELL_TAKEN
+    assert live_inputs.human_move_submit(session=session, cell=4).accepted
     # a double click (or a second tab) cannot queue a second move for the same turn
-    assert live_services.human_move_submit(session=session, cell=5).message == live_services.MOVE_NOT_YOUR_TURN
+    assert live_inputs.human_move_submit(session=session, cell=5).message == live_inputs.MOVE_NOT_YOUR_TURN
     assert live_state.pop_move(session.pk, 0.1) == 4
     assert live_state.pop_move(session.pk, 0.05) is None
 
@@ -77,7 +82,7 @@ def test_player_refuses_taken_cells_and_returns_a_free_one(redis, participant, s
     board = BoardObservation(cells=("R",) + (None,) * 8)
     assert player.wait_move(board) == 5
     assert emitted[0] == ("turn", {"turn": "human", "board": "R../.../..."})
-    assert [n["message"] for n in notices] == [live_services.MOVE_CELL_TAKEN, live_services.MOVE_BAD_CELL]
+    assert [n["message"] for n in notices] == [live_inputs.MOVE_CELL_TAKEN, live_inputs.MOVE_BAD_CELL]
     assert live_state.get_state(session.pk)["turn"] == "robot"
 
 
@@ -125,8 +130,8 @@ def test_events_are_numbered_and_sent_only_after_commit(redis, participant, sent
 
     session = participant.sessions.get()
     with transaction.atomic():
-        live_services.event_record(session_id=session.pk, kind="reminder", payload={"waited_s": 1.0}, t=1.0)
-        live_services.event_record(session_id=session.pk, kind="reminder", payload={"waited_s": 2.0}, t=2.0)
+        record.event_record(session_id=session.pk, kind="reminder", payload={"waited_s": 1.0}, t=1.0)
+        record.event_record(session_id=session.pk, kind="reminder", payload={"waited_s": 2.0}, t=2.0)
         assert sent == []  # nothing leaves before the rows are committed
     assert [m["event"]["seq"] for _, m in sent] == [1, 2]
     assert sent[0][0] == ("session." + str(session.pk),)

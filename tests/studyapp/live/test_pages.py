@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 from django.urls import reverse
 
-from studyapp import live_services
+from studyapp.live import record
 from studyapp.models import Session
 
 pytestmark = pytest.mark.django_db
@@ -22,7 +22,7 @@ def test_the_session_step_is_the_live_game(client, participant):
 
 def test_speech_wav_fallback(client, participant, redis, sent):
     session = participant.sessions.get()
-    row = live_services.event_record(session_id=session.pk, kind="speech", t=1.0, payload={
+    row = record.event_record(session_id=session.pk, kind="speech", t=1.0, payload={
         "text": "Your turn.", "lang": "en-GB", "volume": 1.0, "rate": 1.1, "pitch": 1.15})
     resp = client.get(reverse("participant:speech_wav", args=[participant.token, row.seq]))
     from cognition.speech.voice import espeak_available

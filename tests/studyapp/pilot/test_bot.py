@@ -10,7 +10,10 @@ from cognition.embodiment import BoardObservation
 from questionnaires import services as q
 from questionnaires.errors import QuestionnaireError
 from questionnaires.models import Response
-from studyapp import participant_services, services
+from studyapp.design import services
+from studyapp.journey import consent as participant_services
+from studyapp.journey.sessions import session_start
+from studyapp.live import lifecycle as live_services
 from studyapp.models import Session
 from studyapp.pilot.answers import answer_questionnaires
 from studyapp.pilot.bot import BotProfile, SimulatedParticipant
@@ -40,8 +43,8 @@ def test_answers_every_instrument_and_completes_the_session(paper_study):
     p = services.participant_enroll(study=paper_study, pilot=True)
     participant_services.participant_consent(participant=p)
     session = p.sessions.get(index=1)
-    services.session_start(session=session)
-    services.session_finish_game(session=session)
+    session_start(session=session)
+    live_services.session_finish_game(session=session)
     bot = SimulatedParticipant(random.Random(3))
     for _ in range(5):
         bot.on_event({"kind": "action", "action": "tell_joke", "params": {}})
@@ -57,8 +60,8 @@ def test_an_invalid_bot_submission_fails(paper_study):
     p = services.participant_enroll(study=paper_study, pilot=True)
     participant_services.participant_consent(participant=p)
     session = p.sessions.get(index=1)
-    services.session_start(session=session)
-    services.session_finish_game(session=session)
+    session_start(session=session)
+    live_services.session_finish_game(session=session)
     with pytest.raises(QuestionnaireError):
         q.response_submit(participant=p, session=session, instrument="bfi10",
                           answers=[q.AnswerInput("bfi10_1", 9)])

@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 from django.urls import reverse
 
+from studyapp.design.services import ConditionSpec, PersonalitySpec
 from studyapp.models import AuditEntry, Participant, Study
-from studyapp.services import ConditionSpec, PersonalitySpec
 
 FETCH = {"HTTP_ACCEPT": "application/json", "HTTP_X_REQUESTED_WITH": "fetch"}
 pytestmark = pytest.mark.django_db(transaction=True)
@@ -16,7 +16,7 @@ pytestmark = pytest.mark.django_db(transaction=True)
 
 @pytest.fixture
 def one_session_study(db, embedded_redis):
-    from studyapp import services
+    from studyapp.design import services
 
     return services.study_create(
         name="Tiny pilot", slug="tiny-pilot", status=Study.Status.OPEN, participants_per_condition=2,

@@ -6,10 +6,10 @@ import pytest
 from django.core.management import call_command
 
 from questionnaires.models import Response
-from studyapp import selectors, services
+from studyapp.design import selectors, services
+from studyapp.design.services import ConditionSpec, PersonalitySpec
 from studyapp.models import Session, SessionEvent, Study
 from studyapp.pilot.simulate import simulate_study
-from studyapp.services import ConditionSpec, PersonalitySpec
 
 pytestmark = pytest.mark.django_db(transaction=True)
 
@@ -61,9 +61,9 @@ def test_pilot_command_warns_when_the_robot_would_follow_the_rules(small_study, 
     from io import StringIO
 
     from cognition.generator.rules import RuleBasedGenerator
-    from studyapp import session_runner
+    from studyapp.live.runner import edges
 
-    monkeypatch.setattr(session_runner, "_GENERATOR", RuleBasedGenerator())
+    monkeypatch.setattr(edges, "_GENERATOR", RuleBasedGenerator())
     out, err = StringIO(), StringIO()
     call_command("simulate_study", "pilot-me", "--participants", "1", "--no-report", stdout=out, stderr=err)
     assert "no trained Personality Generator" in err.getvalue()

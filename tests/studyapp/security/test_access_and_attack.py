@@ -13,7 +13,10 @@ from hypothesis import strategies as st
 
 from questionnaires import services as q
 from questionnaires.models import Answer, Response
-from studyapp import participant_services, services
+from studyapp.design import services
+from studyapp.journey import consent as participant_services
+from studyapp.journey.sessions import session_start
+from studyapp.live import lifecycle as live_services
 from studyapp.models import AuditEntry, Participant, Study
 
 pytestmark = pytest.mark.django_db
@@ -36,8 +39,8 @@ def two_in_questionnaire(paper_study):
         participant_services.participant_demographics(participant=p, age=30, gender="female",
                                                       robot_experience="none")
         s = p.sessions.get(index=1)
-        services.session_start(session=s)
-        services.session_finish_game(session=s)
+        session_start(session=s)
+        live_services.session_finish_game(session=s)
         people.append(p)
     return people
 

@@ -1,0 +1,1 @@
+"""The audit log: what was done, by whom, to what — appended, read, never edited."""

@@ -1,0 +1,1 @@
+"""Benchmarks and load tools: measure the figures; production code never imports these."""

@@ -1,0 +1,62 @@
+"""``bench`` part ``pages``: p95 page latency with 50 participants answering at once.
+
+A private stack (bundled Redis, daphne, SQLite file) in a temporary directory, so the researcher's
+own database is never touched.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import os
+import socket
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+from studyapp.infra.config import BASE_DIR
+
+USERS = 50
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def run_bench(quick: bool = False) -> dict[str, float]:
+    """Start the stack, prepare participants, let them all answer, report the latencies."""
+    from studyapp.bench.load import run_users
+    from studyapp.infra.stack import Stack
+
+    users = 10 if quick else USERS
+    with tempfile.TemporaryDirectory(prefix="personalab-bench-") as tmp:
+        env = {k: v for k, v in os.environ.items() if k not in ("DATABASE_URL", "REDIS_URL")}
+        env.update(PERSONALAB_VAR_DIR=tmp, PYTHONPATH=str(BASE_DIR), DJANGO_SETTINGS_MODULE="studyapp.settings")
+
+        def manage(*args: str) -> str:
+            out = subprocess.run([sys.executable, *args], cwd=BASE_DIR, env=env, capture_output=True, text=True,
+                                 check=True)
+            return out.stdout
+
+        manage("manage.py", "migrate", "--verbosity", "0")
+        tokens = json.loads(manage("-m", "studyapp.bench.load", "prepare", str(users)).strip().splitlines()[-1])
+        saved = os.environ.get("PERSONALAB_VAR_DIR")
+        os.environ["PERSONALAB_VAR_DIR"] = tmp
+        stack = Stack(env=env, log_dir=Path(tmp) / "logs")
+        try:
+            stack.start_redis()
+            port = _free_port()
+            stack.start_daphne(port=port)
+            result = asyncio.run(run_users(f"http://127.0.0.1:{port}", tokens))
+        finally:
+            stack.stop()
+            if saved is None:
+                os.environ.pop("PERSONALAB_VAR_DIR", None)
+            else:
+                os.environ["PERSONALAB_VAR_DIR"] = saved
+    summary = result.summary()
+    return {"page_p95_ms_50_users": summary["page_p95_ms"], "autosave_p95_ms_50_users": summary["answer_p95_ms"],
+            "page_errors": summary["errors"]}

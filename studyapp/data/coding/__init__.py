@@ -1,0 +1,1 @@
+"""Thematic coding of the open answers: the codebook and its assignments."""

@@ -1,0 +1,1 @@
+"""Study design: conditions and personalities, the counterbalanced schedule, enrollment."""

@@ -1,0 +1,1 @@
+"""The participant's journey: consent, demographics, where they are, the questionnaire host."""

@@ -1,0 +1,60 @@
+"""The two threads beside a running game: the heartbeat that proves the worker lives, the frame feeder."""
+
+from __future__ import annotations
+
+import logging
+import threading
+from typing import Any
+
+from django.db import close_old_connections, connection
+
+from studyapp.live import state as live_state
+from studyapp.live.lifecycle import session_heartbeat
+
+log = logging.getLogger(__name__)
+
+
+class Heartbeat(threading.Thread):
+    """Beats every ``period`` seconds; sets ``lost`` when the session is no longer ours."""
+
+    def __init__(self, session_id: int, worker: str, period: float, lost: threading.Event) -> None:
+        super().__init__(name=f"heartbeat-{session_id}", daemon=True)
+        self.session_id, self.worker, self.period, self.lost = session_id, worker, period, lost
+        self.stopped = threading.Event()
+
+    def run(self) -> None:
+        try:
+            while not self.stopped.wait(self.period):
+                close_old_connections()
+                if not session_heartbeat(session_id=self.session_id, worker=self.worker):
+                    self.lost.set()
+                    return
+        finally:
+            connection.close()
+
+
+class FrameFeeder(threading.Thread):
+    """Moves webcam frames from Redis into the camera perception; pixels never touch disk."""
+
+    def __init__(self, session_id: int, camera: Any) -> None:
+        super().__init__(name=f"frames-{session_id}", daemon=True)
+        self.session_id, self.camera = session_id, camera
+        self.stopped = threading.Event()
+        self.frames = 0
+
+    def run(self) -> None:
+        ready = False
+        while not self.stopped.is_set():
+            data = live_state.pop_frame(self.session_id, 1.0)
+            if data is None:
+                continue
+            try:
+                if not ready:
+                    self.camera.setup()
+                    ready = True
+                self.camera.feed_bytes(data)
+                self.frames += 1
+            except Exception:  # a bad frame must not stop the robot
+                log.debug("frame rejected", exc_info=True)
+            finally:
+                del data

@@ -1,0 +1,117 @@
+"""Exports open in pandas and SPSS, agree with each other, and keep pilots/exclusions apart."""
+
+from __future__ import annotations
+
+import random
+
+import pandas as pd
+import pyreadstat
+import pytest
+from django.core.management import call_command
+from django.utils import timezone
+
+from questionnaires import services as q
+from questionnaires.instruments import get_instrument
+from studyapp.data.export import codebook
+from studyapp.design import services
+from studyapp.journey.sessions import session_start
+from studyapp.live import lifecycle as live_services
+
+pytestmark = pytest.mark.django_db
+
+
+def _complete_session(participant, session, rng, *, attention=5):
+    session_start(session=session)
+    live_services.session_finish_game(session=session)
+    bfi = get_instrument("bfi10")
+    answers = [q.AnswerInput(item.id, attention if item.is_attention else rng.randint(1, 5), 1500)
+               for item in bfi.items]
+    q.response_submit(participant=participant, session=session, instrument="bfi10", answers=answers)
+    q.response_submit(participant=participant, session=session, instrument="open_impression",
+                      answers=[q.AnswerInput("open_impression", f"robot {participant.code} {session.index}", 900)])
+
+
+@pytest.fixture
+def collected(paper_study):
+    rng = random.Random(3)
+    people = [services.participant_enroll(study=paper_study) for _ in range(4)]
+    people.append(services.participant_enroll(study=paper_study, pilot=True))
+    for p in people:
+        p.consent_at = timezone.now()
+        p.save()
+        for s in p.sessions.order_by("index"):
+            _complete_session(p, s, rng, attention=3 if (p.code == "P002" and s.index == 2) else 5)
+    return paper_study
+
+
+def _read(out, name):
+    return pd.read_csv(out / name, keep_default_na=False)
+
+
+def test_files_columns_and_codebook(collected, tmp_path):
+    call_command("export_study", "paper", "--out", str(tmp_path))
+    book = _read(tmp_path, "codebook.csv")
+    for name in ("participants.csv", "sessions.csv", "responses_long.csv", "scores_wide.csv", "events.csv"):
+        frame = _read(tmp_path, name)
+        assert list(frame.columns) == codebook.columns(name)
+        documented = book[book.file == name]
+        assert list(documented.column) == list(frame.columns)
+        assert (documented.meaning.str.len() > 5).all()
+    participants = _read(tmp_path, "participants.csv")
+    assert list(participants.participant) == ["P001", "P002", "P003", "P004"]
+    assert len(_read(tmp_path, "sessions.csv")) == 12
+
+
+def test_exclusions_and_pilots_left_out_then_flagged(collected, tmp_path):
+    call_command("export_study", "paper", "--out", str(tmp_path / "a"))
+    wide = _read(tmp_path / "a", "scores_wide.csv")
+    assert len(wide) == 11  # P002 session 2 failed the attention check
+    assert not ((wide.participant == "P002") & (wide.session_index == 2)).any()
+    call_command("export_study", "paper", "--out", str(tmp_path / "b"), "--include-pilot", "--include-excluded")
+    wide = _read(tmp_path / "b", "scores_wide.csv")
+    assert len(wide) == 15
+    row = wide[(wide.participant == "P002") & (wide.session_index == 2)].iloc[0]
+    assert row.excluded and row.exclusion_reason == "attention_check" and not row.attention_ok
+    assert wide[wide.participant == "PILOT001"].pilot.all()
+    assert not wide[wide.participant != "PILOT001"].pilot.any()
+
+
+def test_scores_recomputed_from_long_equal_wide(collected, tmp_path):
+    call_command("export_study", "paper", "--out", str(tmp_path))
+    long = _read(tmp_path, "responses_long.csv")
+    wide = _read(tmp_path, "scores_wide.csv").set_index(["participant", "session_index"])
+    keys = {"extraversion": (("bfi10_1", True), ("bfi10_6", False)),
+            "agreeableness": (("bfi10_2", False), ("bfi10_7", True)),
+            "conscientiousness": (("bfi10_3", True), ("bfi10_8", False)),
+            "emotional_stability": (("bfi10_4", False), ("bfi10_9", True)),
+            "openness": (("bfi10_5", True), ("bfi10_10", False))}
+    for (code, index), group in long.groupby(["participant", "session_index"]):
+        values = dict(zip(group["item"], group["value"], strict=True))
+        assert sorted(group.position) == list(range(1, 12))
+        for trait, items in keys.items():
+            expected = sum(6 - values[i] if rev else values[i] for i, rev in items) / 2
+            assert wide.loc[(code, index), trait] == pytest.approx(expected)
+    assert (wide.open_text.str.startswith("robot ")).all()
+
+
+def test_spss_file_has_labels_and_matches_csv(collected, tmp_path):
+    call_command("export_study", "paper", "--out", str(tmp_path))
+    frame, meta = pyreadstat.read_sav(str(tmp_path / "data.sav"))
+    wide = _read(tmp_path, "scores_wide.csv")
+    assert len(frame) == len(wide)
+    assert list(frame.extraversion) == pytest.approx(list(wide.extraversion))
+    assert "Extraversion" in meta.column_names_to_labels["extraversion"]
+    assert meta.variable_value_labels["excluded"] == {0.0: "no", 1.0: "yes"}
+    assert set(meta.variable_value_labels["condition_code"].values()) == {"not_speaking", "speaking"}
+
+
+def test_export_is_audited_and_unknown_study_fails(collected, tmp_path):
+    from django.core.management import CommandError
+
+    from studyapp.models import AuditEntry
+
+    call_command("export_study", "paper", "--out", str(tmp_path))
+    entry = AuditEntry.objects.filter(action="export").get()
+    assert len(entry.data_hash) == 64 and entry.details["rows"]["scores_wide.csv"] == 11
+    with pytest.raises(CommandError, match="no study"):
+        call_command("export_study", "nope", "--out", str(tmp_path))

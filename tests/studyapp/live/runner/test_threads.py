@@ -1,0 +1,52 @@
+"""Webcam frames: consented frames cross Redis in memory only and reach the camera perception."""
+
+from __future__ import annotations
+
+import time
+
+import pytest
+
+from studyapp.live import inputs as live_inputs
+from studyapp.live import state as live_state
+from studyapp.live.runner.threads import FrameFeeder
+from studyapp.models import Session
+
+
+def _jpeg() -> bytes:
+    import cv2
+    from skimage import data
+
+    ok, buf = cv2.imencode(".jpg", cv2.cvtColor(data.astronaut(), cv2.COLOR_RGB2BGR))
+    assert ok
+    return buf.tobytes()
+
+
+def test_frames_feed_the_camera_and_leave_no_copy(redis):
+    from cognition.perception.user import CameraPerception
+
+    camera = CameraPerception()
+    feeder = FrameFeeder(42, camera)
+    feeder.start()
+    try:
+        live_state.push_frame(42, _jpeg())
+        deadline = time.monotonic() + 60
+        while feeder.frames == 0 and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert feeder.frames == 1
+        state = camera.current()
+        assert state.source == "camera" and state.attention == "attentive"
+        assert redis.exists(live_state.key(42, "frames")) == 0  # consumed: nothing kept
+    finally:
+        feeder.stopped.set()
+        feeder.join(timeout=3)
+
+
+@pytest.mark.django_db
+def test_frames_only_when_the_study_uses_the_webcam(redis, participant):
+    session = participant.sessions.get()
+    Session.objects.filter(pk=session.pk).update(status=Session.Status.RUNNING)
+    session.refresh_from_db()
+    assert not live_inputs.frame_submit(session=session, study_webcam=False, data=b"x")
+    assert redis.exists(live_state.key(session.pk, "frames")) == 0
+    assert live_inputs.frame_submit(session=session, study_webcam=True, data=b"x")
+    assert redis.ttl(live_state.key(session.pk, "frames")) <= live_state.FRAME_TTL_S
