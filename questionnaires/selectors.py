@@ -6,10 +6,8 @@ related names, never imported.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
 from dataclasses import dataclass
 from statistics import median
-from typing import Any
 
 from django.db.models import Model
 
@@ -172,31 +170,6 @@ def participant_flags(*, study: Model) -> dict[int, dict[str, int]]:
     return flags
 
 
-def response_rows(*, study: Model, include_pilot: bool = False) -> Iterator[dict[str, Any]]:
-    """One row per answered item of submitted responses (the export's long layout), shown order kept."""
-    answers = (
-        Answer.objects.filter(response__session__participant__study=study, response__status=Response.Status.SUBMITTED)
-        .select_related("response__session__participant")
-        .order_by("response__session__participant__created_at", "response__session__participant_id",
-                  "response__session__index", "response__id", "position")
-    )
-    if not include_pilot:
-        answers = answers.filter(response__session__participant__pilot=False)
-    for a in answers:
-        r = a.response
-        yield {
-            "participant": r.session.participant.code,
-            "session_index": r.session.index,
-            "instrument": r.instrument,
-            "item": a.item_id,
-            "position": a.position,
-            "value": a.value,
-            "text": a.text,
-            "answered_at": a.answered_at.isoformat(),
-            "ms_on_item": a.ms_on_item,
-            "excluded": r.excluded,
-        }
-
 
 ANCHOR_SEPARATOR = " – "
 
@@ -242,46 +215,3 @@ def scale_options(*, instrument: Instrument, lang: str) -> list[tuple[int, str]]
 
 BFI10 = "bfi10"
 OPEN_QUESTION = "open_impression"
-
-
-def score_rows(*, study: Model, include_pilot: bool = False) -> Iterator[dict[str, Any]]:
-    """One row per session with a submitted BFI-10: the report's ``scores_wide`` layout.
-
-    ``excluded`` is the researcher's decision (``exclusion_reason`` "manual", the note kept apart);
-    attention and speed are flags next to it, so the analysis decides what to do with them.
-    """
-    submitted_bfi = (  # a session has at most one BFI-10 response, so this is one per session
-        Response.objects.filter(session__participant__study=study, instrument=BFI10,
-                                status=Response.Status.SUBMITTED)
-        .select_related("session__participant__condition", "session__personality")
-        .order_by("session__participant__created_at", "session__participant__id", "session__index")
-    )
-    if not include_pilot:
-        submitted_bfi = submitted_bfi.filter(session__participant__pilot=False)
-    for s in (r.session for r in submitted_bfi):
-        responses = {r.instrument: r for r in s.questionnaire_responses.all()}
-        bfi = responses[BFI10]
-        open_answer = Answer.objects.filter(response=responses.get(OPEN_QUESTION), item_id=OPEN_QUESTION).first() \
-            if OPEN_QUESTION in responses else None
-        scores = bfi.scores or {}
-        row: dict[str, Any] = {
-            "participant": s.participant.code,
-            "condition": s.participant.condition.key,
-            "session_index": s.index,
-            "personality": s.personality.label,
-            "w_c": s.personality.w_c, "w_e": s.personality.w_e, "w_a": s.personality.w_a,
-            "pilot": s.participant.pilot,
-            "attention_ok": bool(bfi.attention_ok),
-            "excluded": bfi.excluded,
-            "exclusion_reason": "manual" if bfi.excluded else "",
-            "exclusion_note": bfi.exclusion_reason,
-            **{k: scores.get(k) for k in ("extraversion", "agreeableness", "conscientiousness",
-                                          "emotional_stability", "openness")},
-            "open_text": open_answer.text if open_answer else "",
-            "speed_flag": bfi.speed_flag,
-            "duration_ms": bfi.duration_ms,
-        }
-        for name, r in responses.items():  # extra instruments (e.g. Godspeed) as prefixed columns
-            if name not in (BFI10, OPEN_QUESTION) and r.status == Response.Status.SUBMITTED:
-                row.update({f"{name}_{k}": v for k, v in (r.scores or {}).items()})
-        yield row

@@ -126,6 +126,32 @@ def _write_rows(*, study: Study, condition: Condition, rows: Sequence[schedule.S
         )
 
 
+def _set_instruments(study: Study, instruments: Sequence[str], actor: Any) -> None:
+    """What is asked after each session: questionnaires checks the names and the BFI-10 rule."""
+    from questionnaires import services as q_services
+    from questionnaires.errors import QuestionnaireError
+
+    try:
+        q_services.study_instruments_set(study=study, names=instruments, actor=actor)
+    except QuestionnaireError as exc:
+        raise StudyError(exc.message) from exc
+
+
+def _write_design(study: Study, conditions: Sequence[ConditionSpec], personalities: Sequence[PersonalitySpec]) -> None:
+    """Conditions, personalities and each condition's counterbalanced rows (seeded per condition)."""
+    Condition.objects.bulk_create(
+        Condition(study=study, key=c.key, label=c.label, verbal=c.verbal, order=i)
+        for i, c in enumerate(conditions)
+    )
+    Personality.objects.bulk_create(
+        Personality(study=study, label=p.label, w_c=p.w_c, w_e=p.w_e, w_a=p.w_a, order=i)
+        for i, p in enumerate(personalities)
+    )
+    for condition in study.conditions.all():
+        rows = _build_rows(study, study.participants_per_condition, derived_seed(study.seed, study.slug, condition.key))
+        _write_rows(study=study, condition=condition, rows=rows, pilot=False, start_index=1)
+
+
 @transaction.atomic
 def study_create(
     *,
@@ -165,24 +191,8 @@ def study_create(
         webcam=webcam,
     )
     if instruments is not None:
-        from questionnaires import services as q_services
-        from questionnaires.errors import QuestionnaireError
-
-        try:
-            q_services.study_instruments_set(study=study, names=instruments, actor=created_by)
-        except QuestionnaireError as exc:
-            raise StudyError(exc.message) from exc
-    Condition.objects.bulk_create(
-        Condition(study=study, key=c.key, label=c.label, verbal=c.verbal, order=i)
-        for i, c in enumerate(conditions)
-    )
-    Personality.objects.bulk_create(
-        Personality(study=study, label=p.label, w_c=p.w_c, w_e=p.w_e, w_a=p.w_a, order=i)
-        for i, p in enumerate(personalities)
-    )
-    for condition in study.conditions.all():
-        rows = _build_rows(study, participants_per_condition, derived_seed(seed, slug, condition.key))
-        _write_rows(study=study, condition=condition, rows=rows, pilot=False, start_index=1)
+        _set_instruments(study, instruments, created_by)
+    _write_design(study, conditions, personalities)
     audit_record(actor=created_by, study=study, action="study_create", target=slug,
                  details={"conditions": [c.key for c in conditions], "personalities": len(personalities)})
     return study

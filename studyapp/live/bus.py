@@ -28,22 +28,6 @@ OVERVIEW_KINDS = frozenset({"start", "status", "turn", "end", "error"})
 SEND_TIMEOUT_S = 5.0
 
 
-def align_layer_timeout() -> None:
-    """Keep channels-redis's blocking receive shorter than redis-py's read timeout.
-
-    redis-py 8 reads with a 5 s socket timeout by default, and channels-redis blocks in
-    BZPOPMIN for exactly 5 s: the two race and an idle websocket dies with "Timeout reading".
-    The proper fix is ``socket_timeout`` in CHANNEL_LAYERS (settings); until then a shorter
-    block keeps every consumer alive. Harmless when the settings already fix it.
-    """
-    try:
-        from channels_redis.core import RedisChannelLayer
-        from redis._defaults import DEFAULT_SOCKET_TIMEOUT
-    except ImportError:
-        return
-    if DEFAULT_SOCKET_TIMEOUT and RedisChannelLayer.brpop_timeout >= DEFAULT_SOCKET_TIMEOUT:
-        RedisChannelLayer.brpop_timeout = max(1, int(DEFAULT_SOCKET_TIMEOUT) - 3)
-
 
 def session_group(session_id: int) -> str:
     """The Channels group of one session (participant page and monitor both join it)."""

@@ -16,9 +16,6 @@ from studyapp.live import lifecycle as live_services
 from studyapp.live import selectors as live_selectors
 from studyapp.models import Session
 
-events_bus.align_layer_timeout()
-
-
 
 class HealthConsumer(AsyncJsonWebsocketConsumer):
     """Lets the dashboard prove the whole chain works: browser ↔ ASGI ↔ Redis ↔ Celery worker."""

@@ -290,8 +290,10 @@ def test_speed_flags_refresh_judges_early_responses_too(study, enroll):
     assert r.speed_flag is True and r.speed_median_ms == 11 * 1500
 
 
-def test_score_rows_follow_the_report_layout(study, enroll, researcher):
+def test_submitted_answers_reach_the_report_layout(study, enroll, researcher):
+    """What questionnaires stores is what the export (and so the report) reads: scores, flags, the open text."""
     from studyapp.data.analysis.schema import SCORES_WIDE_COLUMNS
+    from studyapp.data.export.rows import ExportOptions, responses_long_rows, scores_wide_rows
 
     p = enroll(study)
     s = p.sessions.get(index=1)
@@ -299,12 +301,14 @@ def test_score_rows_follow_the_report_layout(study, enroll, researcher):
     services.response_submit(participant=p, session=s, instrument="open_impression",
                              answers=[AnswerInput("open_impression", "Friendly.")])
     services.response_exclude(response=r, reason="phone call", actor=researcher)
-    rows = list(selectors.score_rows(study=study))
+    everything = ExportOptions(include_excluded=True)
+    rows = list(scores_wide_rows(study, everything))
     assert len(rows) == 1
     row = rows[0]
     assert set(SCORES_WIDE_COLUMNS) <= set(row)
     assert row["extraversion"] == 5.0 and row["attention_ok"] is False and row["open_text"] == "Friendly."
-    assert (row["excluded"], row["exclusion_reason"], row["exclusion_note"]) == (True, "manual", "phone call")
-    long = list(selectors.response_rows(study=study))
+    assert row["excluded"] is True and row["exclusion_reason"].split(";") == ["attention_check", "manual"]
+    assert list(scores_wide_rows(study, ExportOptions())) == []  # excluded sessions stay out by default
+    long = list(responses_long_rows(study, everything))
     assert [x["position"] for x in long if x["instrument"] == "bfi10"] == list(range(1, 12))
-    assert {x["item"] for x in long} == set(bfi_values()) | {"open_impression"}
+    assert {x["item"] for x in long} == set(bfi_values())  # the open answer lives in scores_wide.open_text
