@@ -21,8 +21,6 @@ from typing import Any
 import httpx
 
 from cognition.percentile import percentile
-from studyapp.journey.sessions import session_start
-from studyapp.live import lifecycle as live_services
 
 LOAD_STUDY = "load-test"
 ITEM_RE = re.compile(r'data-item="([^"]+)"')
@@ -53,6 +51,8 @@ def prepare(n: int) -> list[str]:
 
     django.setup()
     from studyapp.design import services
+    from studyapp.journey.sessions import session_start
+    from studyapp.live import lifecycle as live_services
     from studyapp.models import Study
 
     Study.objects.filter(slug=LOAD_STUDY).delete()

@@ -17,7 +17,6 @@ from pathlib import Path
 from typing import Any
 
 from cognition.seeds import stream
-from studyapp.journey.sessions import session_start
 from studyapp.pilot.bot import BotProfile
 
 Progress = Callable[[float, str], None]
@@ -59,6 +58,7 @@ def pilot_participant(study_id: int, index: int, seed: int, profile: BotProfile)
     """One simulated participant from enrollment to the last questionnaire."""
     from studyapp.design import services
     from studyapp.journey import consent as participant_services
+    from studyapp.journey.sessions import session_start
     from studyapp.models import Study
     from studyapp.pilot.answers import answer_questionnaires
     from studyapp.pilot.bot import SimulatedParticipant
