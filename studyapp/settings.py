@@ -12,6 +12,7 @@ import secrets
 import dj_database_url
 
 from studyapp.infra.config import BASE_DIR, redis_endpoint, var_dir
+from studyapp.infra.public import deployment_settings, public_site
 
 VAR_DIR = var_dir()
 
@@ -159,3 +160,9 @@ PERSONALAB_LLM = {
     "api_key": os.environ.get("PERSONALAB_LLM_API_KEY", ""),
     "timeout_s": float(os.environ.get("PERSONALAB_LLM_TIMEOUT_S", "8")),
 }
+
+# Online mode (PERSONALAB_PUBLIC_URL=https://…): TLS behind the lab's reverse proxy; see the README.
+PUBLIC_SITE = public_site(os.environ)
+PERSONALAB_PUBLIC_URL = ""
+if PUBLIC_SITE is not None:
+    globals().update(deployment_settings(PUBLIC_SITE, os.environ))

@@ -125,7 +125,7 @@ class Stack:
         procs = [
             self._spawn(
                 f"daphne-{i + 1}" if workers > 1 else "daphne",
-                [sys.executable, "-m", "daphne", "--fd", str(fd), "studyapp.asgi:application"],
+                [sys.executable, "-m", "daphne", "--fd", str(fd), *self._proxy_args(), "studyapp.asgi:application"],
                 pass_fds=(fd,),
             )
             for i in range(workers)
@@ -140,6 +140,10 @@ class Stack:
         raise RuntimeError(
             DAPHNE_NOT_READY.format(host=host, port=port, timeout=timeout, log=self.log_dir / "daphne*.log")
         )
+
+    def _proxy_args(self) -> list[str]:
+        """Behind the lab's TLS proxy (online mode) daphne takes the client's scheme and address from it."""
+        return ["--proxy-headers"] if self.env.get("PERSONALAB_PUBLIC_URL", "").strip() else []
 
     def _log_contains(self, name: str, marker: bytes) -> bool:
         path = self.log_dir / f"{name}.log"

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from django.conf import settings
 from django.contrib import messages
 from django.http import HttpRequest, HttpResponse, HttpResponseNotAllowed
 from django.shortcuts import redirect, render
@@ -21,7 +22,9 @@ from studyapp.views.common import study_or_404
 
 def participant_link(request: HttpRequest, token: str) -> str:
     """The absolute secret link a participant opens."""
-    return request.build_absolute_uri(reverse("participant:entry", args=[token]))
+    path = reverse("participant:entry", args=[token])
+    public = getattr(settings, "PUBLIC_SITE", None)
+    return public.absolute(path) if public is not None else request.build_absolute_uri(path)
 
 
 @roles.role_required(roles.can_watch)

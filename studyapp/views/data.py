@@ -8,6 +8,7 @@ from django.contrib import messages
 from django.http import FileResponse, Http404, HttpRequest, HttpResponse, JsonResponse
 from django.shortcuts import redirect, render
 from django.urls import reverse
+from django.views.decorators.clickjacking import xframe_options_sameorigin
 from django.views.decorators.http import require_GET, require_POST
 
 from studyapp import roles
@@ -116,6 +117,7 @@ def job_status(request: HttpRequest, slug: str, job_id: UUID) -> JsonResponse:
 
 
 @require_GET
+@xframe_options_sameorigin  # the Data page shows the report inline, in a sandboxed same-origin frame
 @roles.role_required(roles.can_design)
 def job_file(request: HttpRequest, slug: str, job_id: UUID, name: str) -> FileResponse:
     """A finished job's file, streamed; ``?inline=1`` shows the report in the browser."""
