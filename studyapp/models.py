@@ -18,6 +18,15 @@ def new_token() -> str:
     return secrets.token_urlsafe(32)
 
 
+class Panel(models.TextChoices):
+    """Where a study's remote participants are recruited (what their arrival URL carries)."""
+
+    NONE = "none", "None (public link only)"
+    PROLIFIC = "prolific", "Prolific"
+    SONA = "sona", "SONA"
+    CUSTOM = "custom", "Custom panel"
+
+
 class Study(models.Model):
     """A study: its design (conditions, personalities, schedule) and its settings."""
 
@@ -46,6 +55,16 @@ class Study(models.Model):
     created_by = models.ForeignKey(
         settings.AUTH_USER_MODEL, null=True, blank=True, on_delete=models.SET_NULL, related_name="+"
     )
+    # Online recruitment: one public link (/join/<code>/) and the panel people arrive from.
+    join_code = models.CharField(max_length=43, unique=True, null=True, blank=True, editable=False)
+    join_enabled = models.BooleanField(default=False)
+    panel = models.CharField(max_length=10, choices=Panel.choices, default=Panel.NONE)
+    panel_param = models.CharField(
+        max_length=40, blank=True, default="",
+        help_text="Custom panels: the URL parameter that carries the person's id on the panel.")
+    panel_endings = models.JSONField(
+        default=dict, blank=True,
+        help_text="Per ending (completed, declined, screened_out, full, withdrawn): its code and redirect URL.")
 
     class Meta:
         verbose_name_plural = "studies"
@@ -158,10 +177,17 @@ class Participant(models.Model):
     robot_experience = models.CharField(max_length=40, blank=True, default="")
     demographics_at = models.DateTimeField(null=True, blank=True)
     created_at = models.DateTimeField(auto_now_add=True)
+    # The person's id on the recruitment panel (identifying: exported apart, said so in the codebook).
+    panel_id = models.CharField(max_length=128, blank=True, default="")
+    panel_extra = models.JSONField(default=dict, blank=True)
 
     class Meta:
         ordering = ["study", "created_at", "id"]
-        constraints = [models.UniqueConstraint(fields=["study", "code"], name="uniq_participant_code")]
+        constraints = [
+            models.UniqueConstraint(fields=["study", "code"], name="uniq_participant_code"),
+            models.UniqueConstraint(fields=["study", "panel_id"], condition=~models.Q(panel_id=""),
+                                    name="uniq_participant_panel_id"),
+        ]
 
     def __str__(self) -> str:
         return self.code

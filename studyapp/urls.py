@@ -7,7 +7,7 @@ from django.contrib.auth import views as auth_views
 from django.urls import include, path
 from django.views.generic import RedirectView
 
-from studyapp.views import audit, coding, dashboard, data, monitor, responses
+from studyapp.views import audit, coding, dashboard, data, join, monitor, responses
 
 dashboard_patterns = (
     [
@@ -15,6 +15,7 @@ dashboard_patterns = (
         path("studies/new/", dashboard.study_create, name="study_create"),
         path("studies/<slug:slug>/", dashboard.study_detail, name="study_detail"),
         path("studies/<slug:slug>/status/", dashboard.study_status, name="study_status"),
+        path("studies/<slug:slug>/join-link/", dashboard.study_join_link, name="study_join_link"),
         path("studies/<slug:slug>/participants/", dashboard.participant_list, name="participant_list"),
         path("studies/<slug:slug>/enroll/", dashboard.participant_enroll, name="participant_enroll"),
         path("monitor/", monitor.monitor_index, name="monitor"),
@@ -47,6 +48,8 @@ urlpatterns = [
     path("", RedirectView.as_view(pattern_name="dashboard:study_list", permanent=False)),
     path("dashboard/", include(dashboard_patterns)),
     path("p/", include("studyapp.participant_urls")),
+    path("join/<str:code>/", join.join, name="join"),
+    path("join/<str:code>/end/<slug:kind>/", join.join_ending, name="join_ending"),
     path("accounts/login/", auth_views.LoginView.as_view(), name="login"),
     path("accounts/logout/", auth_views.LogoutView.as_view(), name="logout"),
     path("admin/", admin.site.urls),

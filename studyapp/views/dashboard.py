@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import segno
 from django.conf import settings
 from django.contrib import messages
 from django.http import HttpRequest, HttpResponse, HttpResponseNotAllowed
@@ -16,15 +17,20 @@ from studyapp.design import selectors, services
 from studyapp.design.forms import EnrollForm, StudyCreateForm
 from studyapp.design.services import PAPER_CONDITIONS
 from studyapp.errors import StudyError
+from studyapp.journey.public_link import panel_param, study_join_link_set
 from studyapp.models import Study
 from studyapp.views.common import study_or_404
 
 
-def participant_link(request: HttpRequest, token: str) -> str:
-    """The absolute secret link a participant opens."""
-    path = reverse("participant:entry", args=[token])
+def absolute_link(request: HttpRequest, path: str) -> str:
+    """A link for participants: from the public URL online, else from the address the request used."""
     public = getattr(settings, "PUBLIC_SITE", None)
     return public.absolute(path) if public is not None else request.build_absolute_uri(path)
+
+
+def participant_link(request: HttpRequest, token: str) -> str:
+    """The absolute secret link a participant opens."""
+    return absolute_link(request, reverse("participant:entry", args=[token]))
 
 
 @roles.role_required(roles.can_watch)
@@ -79,8 +85,33 @@ def study_detail(request: HttpRequest, slug: str) -> HttpResponse:
             "can_design": roles.can_design(request.user),
             "enroll_form": EnrollForm(),
             "instruments": [researcher_label(name) for name in q_selectors.study_instruments(study=study)],
+            **_join_link(request, study),
         },
     )
+
+
+def _join_link(request: HttpRequest, study: Study) -> dict[str, str]:
+    """The public link as participants open it (absolute, from the public URL online) and its QR code."""
+    if not (study.join_enabled and study.join_code):
+        return {}
+    url = absolute_link(request, reverse("join", args=[study.join_code]))
+    return {"join_url": url, "join_qr": segno.make(url, error="m").svg_inline(scale=4, title="QR code"),
+            "panel_param": panel_param(study)}
+
+
+@require_POST
+@roles.role_required(roles.can_design)
+def study_join_link(request: HttpRequest, slug: str) -> HttpResponse:
+    """Turn the public link on or off, or rotate it."""
+    study = study_or_404(slug)
+    op = request.POST.get("op", "")
+    if op not in ("on", "off", "rotate"):
+        messages.error(request, f"Unknown public-link action {op!r}.")
+    else:
+        study_join_link_set(study=study, enabled=op != "off", rotate=op == "rotate", actor=request.user)
+        messages.success(request, {"on": "The public link is on.", "off": "The public link is off.",
+                                   "rotate": "The public link has a new address; the old one no longer works."}[op])
+    return redirect("dashboard:study_detail", slug=study.slug)
 
 
 @require_POST

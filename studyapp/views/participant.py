@@ -29,6 +29,7 @@ from questionnaires.models import Response
 from studyapp.design import selectors
 from studyapp.errors import StudyError
 from studyapp.journey import consent as participant_services
+from studyapp.journey.endings import EndingKind, ending_for
 from studyapp.journey.position import Position, Step, participant_position
 from studyapp.journey.selectors import participant_by_token
 from studyapp.models import Participant
@@ -289,4 +290,6 @@ def thanks(request: HttpRequest, participant: Participant) -> HttpResponse:
     position = participant_position(participant=participant)
     if position.step not in (Step.THANKS, Step.WITHDRAWN):
         return _go(participant, position)
-    return render(request, "studyapp/participant/thanks.html", _context(participant, position))
+    kind = EndingKind.COMPLETED if position.step == Step.THANKS else EndingKind.WITHDRAWN
+    ending = ending_for(study=participant.study, kind=kind, participant=participant)
+    return render(request, "studyapp/participant/thanks.html", _context(participant, position, ending=ending))
