@@ -55,6 +55,9 @@ FILES: Mapping[str, list[Column]] = {
         _c("gender", "string", "free text as chosen", "Self-reported gender"),
         _c("robot_experience", "string", "answer option", "Prior experience with robots"),
         _c("status", "string", "invited, declined, active, completed, withdrawn", "Participant status at export"),
+        _c("panel_id", "string", "the panel's id or empty",
+           "IDENTIFIES A PERSON: their id on the recruitment panel (Prolific PID, SONA id), kept to pay or "
+           "credit them; remove this column before sharing the data"),
     ],
     "sessions.csv": [
         PARTICIPANT, SESSION_INDEX, PERSONALITY, *WEIGHTS,

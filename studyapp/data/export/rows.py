@@ -70,6 +70,7 @@ def participants_rows(study: Study, options: ExportOptions) -> Iterator[dict[str
             "participant": p.code, "condition": p.condition.key, "pilot": p.pilot,
             "consent_at": _iso(p.consent_at), "age": p.age if p.age is not None else "",
             "gender": p.gender, "robot_experience": p.robot_experience, "status": p.status,
+            "panel_id": p.panel_id,
         }
 
 

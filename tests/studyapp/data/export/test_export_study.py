@@ -115,3 +115,16 @@ def test_export_is_audited_and_unknown_study_fails(collected, tmp_path):
     assert len(entry.data_hash) == 64 and entry.details["rows"]["scores_wide.csv"] == 11
     with pytest.raises(CommandError, match="no study"):
         call_command("export_study", "nope", "--out", str(tmp_path))
+
+
+def test_panel_id_is_exported_apart_and_flagged_as_identifying(collected, tmp_path):
+    from studyapp.models import Participant
+
+    Participant.objects.filter(code="P001").update(panel_id="5f1a2b3c")
+    call_command("export_study", "paper", "--out", str(tmp_path))
+    participants = _read(tmp_path, "participants.csv")
+    assert participants.set_index("participant").loc["P001", "panel_id"] == "5f1a2b3c"
+    assert (participants[participants.participant != "P001"].panel_id == "").all()
+    book = _read(tmp_path, "codebook.csv")
+    meaning = book[(book.file == "participants.csv") & (book.column == "panel_id")].meaning.iloc[0]
+    assert "IDENTIFIES A PERSON" in meaning
