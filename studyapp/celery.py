@@ -14,9 +14,12 @@ app.autodiscover_tasks(["studyapp"])
 
 CHECK_INTERRUPTED_EVERY_S = 10.0
 PRUNE_JOBS_EVERY_S = 6 * 3600.0
+DROP_INACTIVE_EVERY_S = 600.0
 #: Periodic work, run by the one worker started with -B (``make run`` starts it so): sessions whose
-#: worker stopped beating become ``interrupted``; old finished jobs' files are pruned.
+#: worker stopped beating become ``interrupted``; old finished jobs' files are pruned; inactive
+#: participants drop out and give their schedule row back.
 app.conf.beat_schedule = {
     "check-interrupted-sessions": {"task": "studyapp.check_interrupted", "schedule": CHECK_INTERRUPTED_EVERY_S},
     "prune-old-jobs": {"task": "studyapp.prune_jobs", "schedule": PRUNE_JOBS_EVERY_S},
+    "drop-inactive-participants": {"task": "studyapp.drop_inactive", "schedule": DROP_INACTIVE_EVERY_S},
 }

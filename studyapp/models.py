@@ -62,6 +62,9 @@ class Study(models.Model):
     panel_param = models.CharField(
         max_length=40, blank=True, default="",
         help_text="Custom panels: the URL parameter that carries the person's id on the panel.")
+    dropout_after_s = models.PositiveIntegerField(
+        default=2 * 3600,
+        help_text="A consented participant inactive this long drops out; their schedule row goes to the next arrival.")
     panel_endings = models.JSONField(
         default=dict, blank=True,
         help_text="Per ending (completed, declined, screened_out, full, withdrawn): its code and redirect URL.")
@@ -160,6 +163,7 @@ class Participant(models.Model):
         ACTIVE = "active", "Active"
         COMPLETED = "completed", "Completed"
         WITHDRAWN = "withdrawn", "Withdrawn"
+        DROPPED_OUT = "dropped_out", "Dropped out"
 
     study = models.ForeignKey(Study, on_delete=models.CASCADE, related_name="participants")
     code = models.CharField(max_length=40)
@@ -180,6 +184,9 @@ class Participant(models.Model):
     # The person's id on the recruitment panel (identifying: exported apart, said so in the codebook).
     panel_id = models.CharField(max_length=128, blank=True, default="")
     panel_extra = models.JSONField(default=dict, blank=True)
+    # Dropouts: the last time a participant page saw them, and the row they gave back for a replacement.
+    last_seen_at = models.DateTimeField(null=True, blank=True)
+    released_row = models.ForeignKey(ScheduleRow, null=True, blank=True, on_delete=models.SET_NULL, related_name="+")
 
     class Meta:
         ordering = ["study", "created_at", "id"]

@@ -13,6 +13,7 @@ from celery.signals import worker_init, worker_ready
 from django.utils import timezone
 
 from studyapp.data import jobs
+from studyapp.design.dropouts import participants_drop_inactive
 from studyapp.infra import queue
 from studyapp.live import bus as events_bus
 from studyapp.live.lifecycle import RUNNING_STATUSES, sessions_check_interrupted
@@ -58,6 +59,12 @@ def check_interrupted() -> list[int]:
 def prune_jobs() -> list[str]:
     """Periodic (beat): report/export/pilot jobs untouched for PERSONALAB_JOBS_KEEP_DAYS go."""
     return jobs.jobs_prune(older_than_s=jobs.jobs_keep_days() * 86400)
+
+
+@shared_task(name=queue.DROP_INACTIVE)
+def drop_inactive() -> list[int]:
+    """Periodic (beat): consented participants inactive past their study's time drop out; rows go back."""
+    return participants_drop_inactive()
 
 
 @worker_ready.connect

@@ -46,6 +46,13 @@ class BalanceTable:
     rows: tuple[tuple[Personality, tuple[BalanceCell, ...], BalanceCell], ...]
     enrolled: int
     planned: int
+    completed: int = 0      # rows whose participant finished every session
+    dropped_out: int = 0    # participants who dropped out and gave their row back for a replacement
+
+    @property
+    def in_progress(self) -> int:
+        """Rows held by someone who has not finished yet."""
+        return self.enrolled - self.completed
 
 
 def study_balance(*, study: Study) -> list[BalanceTable]:
@@ -72,6 +79,8 @@ def study_balance(*, study: Study) -> list[BalanceTable]:
                 rows=tuple(rows),
                 enrolled=n_rows.filter(participant__isnull=False).count(),
                 planned=n_rows.count(),
+                completed=n_rows.filter(participant__status=Participant.Status.COMPLETED).count(),
+                dropped_out=condition.participants.filter(pilot=False, status=Participant.Status.DROPPED_OUT).count(),
             )
         )
     return tables

@@ -215,7 +215,8 @@ def _least_filled_condition(study: Study, *, pilot: bool) -> list[Condition]:
     """
     return list(
         study.conditions.annotate(
-            n=Count("participants", filter=Q(participants__pilot=pilot))
+            # who holds a row: a dropout gave theirs back, so their condition is refilled first
+            n=Count("participants", filter=Q(participants__pilot=pilot, participants__schedule_row__isnull=False))
         ).order_by("n", "order", "id")
     )
 

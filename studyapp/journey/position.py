@@ -44,7 +44,7 @@ def participant_position(*, participant: Participant) -> Position:
     """The one step this participant must see now."""
     if participant.status == Participant.Status.DECLINED or participant.declined_at is not None:
         return Position(Step.DECLINED)
-    if participant.status == Participant.Status.WITHDRAWN:
+    if participant.status in (Participant.Status.WITHDRAWN, Participant.Status.DROPPED_OUT):
         return Position(Step.WITHDRAWN)
     if participant.consent_at is None:
         return Position(Step.WELCOME)

@@ -29,6 +29,7 @@ from questionnaires.models import Response
 from studyapp.design import selectors
 from studyapp.errors import StudyError
 from studyapp.journey import consent as participant_services
+from studyapp.journey.activity import participant_seen
 from studyapp.journey.endings import EndingKind, ending_for
 from studyapp.journey.position import Position, Step, participant_position
 from studyapp.journey.selectors import participant_by_token
@@ -51,6 +52,8 @@ def participant_view(view: ParticipantView) -> Callable[..., HttpResponse]:
             return render(request, "studyapp/participant/unknown_link.html", {"message": UNKNOWN_LINK}, status=404)
         translation.activate(participant.study.language)
         request.LANGUAGE_CODE = participant.study.language
+        if participant.consent_at is not None:
+            participant_seen(participant=participant)
         return view(request, participant, *args, **kwargs)
 
     return wrapped

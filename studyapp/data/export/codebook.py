@@ -89,6 +89,9 @@ FILES: Mapping[str, list[Column]] = {
         *BFI_SCORES, *GODSPEED_SCORES,
         _c("open_text", "string", "free text", "Answer to 'Write your impression of interacting with the robot'"),
         _c("speed_flag", "boolean", "true/false", "Questionnaire answered far faster than the study median"),
+        _c("dropped_out", "boolean", "true/false",
+           "The participant dropped out later: this completed session is kept, their schedule row went to a "
+           "replacement"),
     ],
     "events.csv": [
         PARTICIPANT, SESSION_INDEX,

@@ -144,6 +144,7 @@ def scores_wide_rows(study: Study, options: ExportOptions) -> Iterator[dict[str,
             **{f"godspeed_{k}": gs_scores.get(k, "") for k in
                ("anthropomorphism", "animacy", "likeability", "perceived_intelligence", "perceived_safety")},
             "open_text": open_text, "speed_flag": any(r.speed_flag for r in responses),
+            "dropped_out": s.participant.status == Participant.Status.DROPPED_OUT,
         }
 
 
