@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from cognition.clock import Clock
-from cognition.dispatcher import Dispatcher, DispatcherConfig
+from cognition.dispatcher import Dispatcher, DispatcherConfig, PoleRule
 from cognition.embodiment import Embodiment, HumanPlayer
 from cognition.events import Emit
 from cognition.parameters import ParameterGenerator
@@ -39,13 +39,17 @@ class DispatcherEdges:
 
 
 def build_dispatcher(personality: Personality, *, verbal: bool, seed: int, engine: str | PlannerEngine,
-                     edges: DispatcherEdges, snapshot: Mapping[str, Any] | None = None) -> Dispatcher:
-    """A new Dispatcher seeded from ``seed``, or the one ``snapshot`` stored (it carries its own rng)."""
+                     edges: DispatcherEdges, snapshot: Mapping[str, Any] | None = None,
+                     pole_rule: PoleRule = "weighted") -> Dispatcher:
+    """A new Dispatcher seeded from ``seed``, or the one ``snapshot`` stored (it carries its own rng).
+
+    ``pole_rule`` is the study's choice of which pole drives each action (`DispatcherConfig`).
+    """
     prospection = Prospection(personality, verbal=verbal, engine=engine, rng=stream(seed, "prospection"))
     parts: dict[str, Any] = dict(
         embodiment=edges.embodiment, human=edges.human, perception=edges.perception, prospection=prospection,
         generator=edges.generator, sentences=edges.sentences, clock=edges.clock, emit=edges.emit,
-        config=DispatcherConfig(language=edges.language), on_plan=edges.on_plan,
+        config=DispatcherConfig(language=edges.language, pole_rule=pole_rule), on_plan=edges.on_plan,
     )
     if snapshot:
         return Dispatcher.resume(snapshot, **parts)

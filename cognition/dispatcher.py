@@ -86,6 +86,11 @@ MAX_MISMATCHES = 3
 
 TURN_ACTIONS = frozenset({"tell_human_turn", "notify_turn_sound"})
 
+#: How the pole shaping an action's parameters is chosen (see `Dispatcher._driving_pole`).
+PoleRule = Literal["weighted", "catalogue"]
+POLE_RULES: tuple[PoleRule, ...] = ("weighted", "catalogue")
+ERR_POLE_RULE = "unknown pole rule {rule!r}: choose one of " + ", ".join(POLE_RULES)
+
 
 class DispatcherError(RuntimeError):
     """The loop cannot continue (too many steps, a human who never makes a possible move)."""
@@ -98,15 +103,25 @@ class DispatcherConfig:
     mismatch_gain: share of a motivational action's comfort reward obtained when the user does
         not react as Episodic Memory expected (the expected-vs-actual gap of paper Fig. 3).
     parameter_poles: "weighted" gives the Personality Generator only the pole driving each
-        action (with two expressed traits, drawn by weighted random on |weights| unless the
-        action itself belongs to one of them); "all" gives it the whole personality.
+        action; "all" gives it the whole personality.
+    pole_rule: which pole drives a task or complementary action. "weighted" (the authors'
+        rule, paper §3.3): one of the robot's own poles drawn by weighted random choice on
+        |weights|, so an HC+HE robot also places blocks with the extravert's amplitude.
+        "catalogue": the action's catalogue pole whenever the robot has it (every precise
+        placement of an HC robot is HC), otherwise the weighted draw. A motivational action
+        is always driven by the pole it motivates.
     """
 
     language: str = "en"
     parameter_poles: Literal["weighted", "all"] = "weighted"
+    pole_rule: PoleRule = "weighted"
     max_steps: int = 400
     max_human_retries: int = 5
     mismatch_gain: float = 0.5
+
+    def __post_init__(self) -> None:
+        if self.pole_rule not in POLE_RULES:
+            raise ValueError(ERR_POLE_RULE.format(rule=self.pole_rule))
 
 
 class Dispatcher:
@@ -495,16 +510,18 @@ class Dispatcher:
         return result
 
     def _driving_pole(self, action: Action) -> str | None:
-        """The one pole this action expresses (the authors' rule: one pole per action).
+        """The one pole this action expresses (one pole per action, paper §3.3).
 
-        A motivational action expresses the pole it motivates; a task or complementary action
-        its catalogue pole when the robot has that pole (a wrong placement by an unscrupulous
-        robot is LC); otherwise, with two expressed traits, one is drawn by weighted random
-        choice on |weights|. None for a neutral personality.
+        A motivational action expresses the pole it motivates. A task or complementary action
+        expresses one of the robot's own poles drawn by weighted random choice on |weights|
+        (rule "weighted"), or its catalogue pole when the robot has that pole (rule
+        "catalogue"; a wrong placement by an unscrupulous robot is then always LC).
+        None for a neutral personality.
         """
-        if action.pole is not None and action.pole in self.personality.poles():
-            return action.pole
         if action.kind == "motivational":
+            return action.pole
+        if self.config.pole_rule == "catalogue" and action.pole is not None and \
+                action.pole in self.personality.poles():
             return action.pole
         return weighted_pole(self.personality, self.rng)
 

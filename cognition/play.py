@@ -20,7 +20,7 @@ from typing import TextIO
 
 from cognition.assembly import DispatcherEdges, build_dispatcher
 from cognition.clock import SimClock
-from cognition.dispatcher import Dispatcher
+from cognition.dispatcher import POLE_RULES, Dispatcher, PoleRule
 from cognition.events import EndEvent, Event
 from cognition.parameters import ParameterGenerator
 from cognition.personality import Personality, PersonalityError
@@ -110,12 +110,14 @@ def build_game(
     language: str = "en",
     reproducible: bool = True,
     pddl_dir: Path | None = None,
+    pole_rule: PoleRule = "weighted",
 ) -> Game:
     """Wire a Dispatcher to a TextEmbodiment and a SimulatedUser, all seeded from `seed`.
 
     `reproducible=False` keeps the planner's own (wall-clock bounded) search, as live
-    sessions do. With `pddl_dir`, each plan's PDDL domain, problem and plan are written there
-    (numbered), so a researcher can open what the planner solved.
+    sessions do. `pole_rule` chooses which pole drives each action (`DispatcherConfig`).
+    With `pddl_dir`, each plan's PDDL domain, problem and plan are written there (numbered),
+    so a researcher can open what the planner solved.
     """
     from cognition.generator import RuleBasedGenerator
 
@@ -151,7 +153,8 @@ def build_game(
         sentences=sentence_generator, clock=clock, emit=emit, language=language, on_plan=on_plan,
     )
     dispatcher = build_dispatcher(personality, verbal=verbal, seed=seed, edges=edges,
-                                  engine=reproducible_engine(planner) if reproducible else planner)
+                                  engine=reproducible_engine(planner) if reproducible else planner,
+                                  pole_rule=pole_rule)
     return Game(dispatcher=dispatcher, embodiment=embodiment, user=user, clock=clock,
                 events=events)
 
@@ -190,6 +193,9 @@ def main(argv: Sequence[str] | None = None, out: TextIO | None = None) -> int:
     parser.add_argument("--generator", choices=("rules", "default"), default="rules",
                         help="rules: RuleBasedGenerator; default: the trained model if present")
     parser.add_argument("--language", choices=("en", "it"), default="en")
+    parser.add_argument("--pole-rule", choices=POLE_RULES, default="weighted",
+                        help="weighted: each action draws one of the robot's poles by |w| (the authors' "
+                             "rule); catalogue: an action's own pole when the robot has it")
     parser.add_argument("--json", action="store_true", help="one JSON object per event")
     parser.add_argument("--pddl-dir", type=Path, default=None,
                         help="write every plan's PDDL domain/problem/plan into this folder")
@@ -210,7 +216,7 @@ def main(argv: Sequence[str] | None = None, out: TextIO | None = None) -> int:
 
     game = build_game(personality, verbal=CONDITIONS[args.condition], seed=args.seed,
                       planner=args.planner, generator=generator, on_event=show,
-                      language=args.language, pddl_dir=args.pddl_dir)
+                      language=args.language, pddl_dir=args.pddl_dir, pole_rule=args.pole_rule)
     end = game.run()
     return 0 if end.valid else 1
 

@@ -18,6 +18,13 @@ def new_token() -> str:
     return secrets.token_urlsafe(32)
 
 
+class PoleRule(models.TextChoices):
+    """`cognition.dispatcher.POLE_RULES`, worded for researchers (a test keeps the two equal)."""
+
+    WEIGHTED = "weighted", "Weighted draw: each action expresses one of the robot's poles, drawn by |weight| (paper)"
+    CATALOGUE = "catalogue", "Catalogue pole: an action expresses its own pole when the robot has it"
+
+
 class Study(models.Model):
     """A study: its design (conditions, personalities, schedule) and its settings."""
 
@@ -41,6 +48,10 @@ class Study(models.Model):
     human_turn_timeout_s = models.PositiveIntegerField(default=180)
     webcam = models.BooleanField(
         default=False, help_text="Ask participants for the webcam so the robot perceives emotion and attention."
+    )
+    pole_rule = models.CharField(
+        max_length=12, choices=PoleRule.choices, default=PoleRule.WEIGHTED,
+        help_text="Which of the robot's poles shapes each action's behavioural parameters.",
     )
     created_at = models.DateTimeField(auto_now_add=True)
     created_by = models.ForeignKey(

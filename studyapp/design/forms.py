@@ -10,7 +10,7 @@ from questionnaires import errors as q_errors
 from questionnaires.instruments import DEFAULT_INSTRUMENTS, registry, researcher_label
 from questionnaires.services import REQUIRED_INSTRUMENT
 from studyapp.design.services import PAPER_CONDITIONS, PersonalitySpec
-from studyapp.models import Study
+from studyapp.models import PoleRule, Study
 
 CUSTOM_LINE_HELP = "One personality per line, as 'LABEL: C=1,E=-1,A=0'. Leave empty for the paper's 12."
 BAD_CUSTOM_LINE = "Line {n}: {error}"
@@ -46,6 +46,11 @@ class StudyCreateForm(forms.Form):
         help_text="The robot then perceives their emotion and attention. Without it the robot sees no face; "
                   "a wizard can set emotion and attention from the monitor.",
     )
+    pole_rule = forms.ChoiceField(
+        choices=PoleRule.choices, initial=PoleRule.WEIGHTED, required=False, label="Pole of each action",
+        help_text="With two expressed traits, which pole shapes how an action is executed. The weighted draw "
+                  "is the paper's rule; the catalogue pole makes every placement show the action's own trait.",
+    )
     personalities = forms.CharField(
         widget=forms.Textarea(attrs={"rows": 4}), required=False, help_text=CUSTOM_LINE_HELP
     )
@@ -56,6 +61,10 @@ class StudyCreateForm(forms.Form):
         if REQUIRED_INSTRUMENT not in chosen:
             raise forms.ValidationError(str(q_errors.BFI_REQUIRED))  # the service's rule, said at the field
         return chosen
+
+    def clean_pole_rule(self) -> str:
+        """Left out, a study takes the paper's rule."""
+        return self.cleaned_data["pole_rule"] or PoleRule.WEIGHTED
 
     def clean_personalities(self) -> list[PersonalitySpec] | None:
         """Parse custom lines with the cognition library's parser, so errors read the same."""

@@ -20,6 +20,7 @@ from studyapp.models import (
     Condition,
     Participant,
     Personality,
+    PoleRule,
     ScheduleEntry,
     ScheduleRow,
     Session,
@@ -168,16 +169,20 @@ def study_create(
     created_by: Any = None,
     instruments: Sequence[str] | None = None,
     webcam: bool = False,
+    pole_rule: str = PoleRule.WEIGHTED,
 ) -> Study:
     """Create a study with its design and its whole counterbalanced schedule, or nothing at all.
 
     ``instruments``: what is asked after each session (None: the paper's BFI-10 + open question);
-    ``webcam``: participants are asked for their camera so the robot perceives their emotion.
+    ``webcam``: participants are asked for their camera so the robot perceives their emotion;
+    ``pole_rule``: which of the robot's poles shapes each action (`cognition.dispatcher.POLE_RULES`).
     """
     personalities = list(personalities if personalities is not None else paper_personalities())
     _validate_design(conditions, personalities, sessions_per_participant)
     if Study.objects.filter(slug=slug).exists():
         raise StudyError(errors.DUPLICATE_STUDY_SLUG.format(slug=slug))
+    if pole_rule not in PoleRule.values:
+        raise StudyError(errors.UNKNOWN_POLE_RULE.format(rule=pole_rule))
     study = Study.objects.create(
         name=name,
         slug=slug,
@@ -189,12 +194,14 @@ def study_create(
         status=status,
         created_by=created_by,
         webcam=webcam,
+        pole_rule=pole_rule,
     )
     if instruments is not None:
         _set_instruments(study, instruments, created_by)
     _write_design(study, conditions, personalities)
     audit_record(actor=created_by, study=study, action="study_create", target=slug,
-                 details={"conditions": [c.key for c in conditions], "personalities": len(personalities)})
+                 details={"conditions": [c.key for c in conditions], "personalities": len(personalities),
+                          "pole_rule": pole_rule})
     return study
 
 

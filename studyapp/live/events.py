@@ -22,7 +22,8 @@ Cognition kinds
     end         the game is over: board, valid, robot_started, n_actions, n_plans, stats
 Session kinds
     start       an attempt begins: personality (text and weights), condition, verbal, seed,
-                attempt, language, threshold, initial comfort, resumed
+                attempt, language, threshold, initial comfort, resumed, embodiment,
+                generator?, pole_rule (which pole drives each action: weighted|catalogue)
     speech      what the browser speaks: text, lang (BCP-47), volume, rate, pitch
     sound       the Not-Speaking turn chime: notes_hz, note_s, gap_s, volume
     turn        whose turn it is now: turn (robot|human), board
@@ -97,7 +98,7 @@ SCHEMA: Mapping[str, Mapping[str, Field]] = {
         "personality": _f(STR), "weights": _f(DICT), "condition": _f(STR), "verbal": _f(BOOL),
         "seed": _f(INT), "attempt": _f(INT), "language": _f(STR), "threshold": _f(NUM),
         "comfort": _f(DICT), "resumed": _f(BOOL), "embodiment": _f(STR),
-        "generator": _f(STR, required=False),
+        "generator": _f(STR, required=False), "pole_rule": _f(STR),
     },
     "speech": {"text": _f(STR), "lang": _f(STR), "volume": _f(NUM), "rate": _f(NUM),
                "pitch": _f(NUM), "action": _f(STR, NONE, required=False)},

@@ -71,7 +71,7 @@ def play_pilot_game(*, session: Session, bot: SimulatedParticipant, config: Live
                             sentences=build_sentences(verbal, seed, sink.llm_failure), clock=clock, emit=sink,
                             language=study.language)
     dispatcher = build_dispatcher(personality, verbal=verbal, seed=seed, edges=edges,
-                                  engine=reproducible_engine(config.planner))
+                                  engine=reproducible_engine(config.planner), pole_rule=study.pole_rule)
     try:
         embodiment.setup()
         embodiment.reset(seed)

@@ -54,6 +54,7 @@ def study_create(request: HttpRequest) -> HttpResponse:
                 created_by=request.user,
                 instruments=data["instruments"],
                 webcam=data["webcam"],
+                pole_rule=data["pole_rule"],
             )
         except StudyError as exc:
             form.add_error(None, exc.message)

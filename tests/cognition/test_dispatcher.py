@@ -268,3 +268,56 @@ def test_parameter_poles_all_gives_the_whole_personality():
     game.dispatcher.config = DispatcherConfig(parameter_poles="all")
     game.run()
     assert gen.calls and all(p == personality for p, _ in gen.calls)
+
+
+def _placement_poles(personality, rule, seeds):
+    from collections import Counter
+
+    poles = Counter()
+    for seed in seeds:
+        game = build_game(personality, verbal=False, seed=seed, sentences=False, pole_rule=rule)
+        game.run()
+        poles.update(e.pole for e in game.events
+                     if isinstance(e, ActionEvent) and e.action.startswith("pick_place"))
+    return poles
+
+
+def test_weighted_rule_draws_either_pole_for_a_placement():
+    """The authors' rule: an HC+HE robot's placements are sometimes the extravert's."""
+    poles = _placement_poles(Personality.parse("C=1,E=1"), "weighted", range(3))
+    assert set(poles) == {"HC", "HE"}
+
+
+def test_catalogue_rule_gives_placements_their_own_pole():
+    poles = _placement_poles(Personality.parse("C=1,E=1"), "catalogue", range(3))
+    assert set(poles) == {"HC"}
+
+
+def test_motivational_actions_express_the_pole_they_motivate_under_both_rules():
+    for rule in ("weighted", "catalogue"):
+        game = build_game(Personality.parse("C=-1,A=-1"), verbal=True, seed=2, pole_rule=rule)
+        game.run()
+        motivational = [e for e in game.events if isinstance(e, ActionEvent) and e.role == "motivational"]
+        assert motivational
+        from cognition.actions import get_action
+
+        assert all(e.pole == get_action(e.action).pole for e in motivational)
+
+
+def test_same_seed_same_game_under_the_weighted_rule():
+    first = build_game(Personality.parse("E=1,A=-1"), verbal=True, seed=7, pole_rule="weighted")
+    second = build_game(Personality.parse("E=1,A=-1"), verbal=True, seed=7, pole_rule="weighted")
+    first.run()
+    second.run()
+    def record(game):  # solve_ms is wall time, everything else is decided by the seed
+        return [{k: v for k, v in e.to_dict().items() if k != "solve_ms"} for e in game.events]
+
+    assert record(first) == record(second)
+
+
+def test_an_unknown_pole_rule_is_refused_in_words():
+    from cognition.dispatcher import ERR_POLE_RULE
+
+    with pytest.raises(ValueError) as info:
+        DispatcherConfig(pole_rule="strongest")  # type: ignore[arg-type]
+    assert str(info.value) == ERR_POLE_RULE.format(rule="strongest")

@@ -63,7 +63,7 @@ def start_payload(*, session: Session, personality: Personality, verbal: bool, p
         "condition": session.participant.condition.key, "verbal": verbal, "seed": int(session.seed),
         "attempt": session.attempt, "language": session.participant.study.language,
         "threshold": float(prospection.model.threshold), "comfort": comfort.to_dict(), "resumed": resumed,
-        "embodiment": embodiment,
+        "embodiment": embodiment, "pole_rule": session.participant.study.pole_rule,
     }
 
 

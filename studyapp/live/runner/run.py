@@ -159,7 +159,8 @@ def _start(run: LiveRun) -> Dispatcher:
     run.embodiment.setup()
     run.embodiment.reset(seed)
     dispatcher = build_dispatcher(run.personality, verbal=verbal, seed=seed, engine=run.config.planner,
-                                  edges=run.edges, snapshot=snapshot)
+                                  edges=run.edges, snapshot=snapshot,
+                                  pole_rule=session.participant.study.pole_rule)
     if snapshot:
         restore_board(run.inner, snapshot)
     run.heartbeat.start()

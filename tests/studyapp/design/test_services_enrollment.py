@@ -98,6 +98,10 @@ def test_duplicate_slug_and_unknown_slug(paper_study):
         services.study_create(name="Again", slug="paper")
     assert exc.value.message == errors.DUPLICATE_STUDY_SLUG.format(slug="paper")
     with pytest.raises(StudyError) as exc:
+        services.study_create(name="Rule", slug="rule", pole_rule="strongest")
+    assert exc.value.message == errors.UNKNOWN_POLE_RULE.format(rule="strongest")
+    assert services.study_create(name="New", slug="new").pole_rule == "weighted"  # the paper's rule by default
+    with pytest.raises(StudyError) as exc:
         selectors.study_get(slug="nope")
     assert exc.value.message == errors.UNKNOWN_STUDY.format(slug="nope")
 
@@ -192,3 +196,10 @@ def test_study_create_chooses_instruments_and_webcam(db):
             services.study_create(name="X", slug="x", instruments=names)
         assert not Study.objects.filter(slug="x").exists()  # nothing at all was written
     assert StudyInstrument.objects.count() == 3
+
+
+def test_study_pole_rules_are_the_dispatchers():
+    from cognition.dispatcher import POLE_RULES
+    from studyapp.models import PoleRule
+
+    assert tuple(PoleRule.values) == POLE_RULES

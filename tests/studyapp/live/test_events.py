@@ -59,3 +59,13 @@ def test_envelope_is_what_browsers_read():
                                 sent=10.0)
     assert env == {"type": "event", "seq": 4, "attempt": 2, "t": 1.235, "kind": "turn",
                    "payload": {"turn": "human", "board": "x"}, "sent": 10.0}
+
+
+def test_start_records_the_study_pole_rule():
+    start = {"personality": "C=1,E=1,A=0", "weights": {"C": 1.0, "E": 1.0, "A": 0.0}, "condition": "speaking",
+             "verbal": True, "seed": 3, "attempt": 1, "language": "en", "threshold": 2.0,
+             "comfort": {"C": 5.0, "E": 5.0, "A": 0.0}, "resumed": False, "embodiment": "text"}
+    with pytest.raises(EventSchemaError) as err:
+        validate("start", start)
+    assert str(err.value) == event_schema.ERR_MISSING.format(kind="start", field="pole_rule")
+    validate("start", {**start, "pole_rule": "weighted"})

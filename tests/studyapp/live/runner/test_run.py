@@ -64,6 +64,7 @@ def test_a_whole_game_is_stored_event_for_event(redis, participant, sent):
         event_schema.validate(row.kind, row.payload)
     kinds = [r.kind for r in rows]
     assert kinds[0] == "start" and kinds[-2:] == ["end", "status"]
+    assert rows[0].payload["pole_rule"] == "weighted"  # a new study's default: the paper's rule
     assert sum(1 for r in rows if r.kind == "human_move") == len(moves)
     assert len(sent) >= len(rows)  # every stored event was sent (plus board notices)
     assert run_live_session(session.pk, config=CONFIG, worker="w-again").result == "skipped"  # idempotent
@@ -105,3 +106,25 @@ def test_resume_continues_from_the_last_board(redis, participant, sent, monkeypa
         assert all(placed[i] != "." for i, c in enumerate(board_before) if c is not None)
     end = SessionEvent.objects.get(session=session, kind="end")
     assert end.payload["valid"] is True
+
+
+def test_the_study_pole_rule_drives_the_live_game(redis, participant, sent):
+    """A study that keeps the catalogue rule: each action the robot has the pole of shows that pole."""
+    from cognition.actions import get_action
+    from cognition.personality import Personality
+
+    study = participant.study
+    study.pole_rule = "catalogue"
+    study.save(update_fields=["pole_rule"])
+    session = _start(participant)
+    stop, moves = threading.Event(), []
+    _bot(session.pk, stop, moves)
+    try:
+        assert run_live_session(session.pk, config=CONFIG, worker="w-test").result == "completed"
+    finally:
+        stop.set()
+    rows = list(SessionEvent.objects.filter(session=session).order_by("seq"))
+    assert rows[0].kind == "start" and rows[0].payload["pole_rule"] == "catalogue"
+    poles = Personality.parse(session.personality.as_text).poles()
+    owned = [r.payload for r in rows if r.kind == "action" and get_action(r.payload["action"]).pole in poles]
+    assert owned and all(a["pole"] == get_action(a["action"]).pole for a in owned)
