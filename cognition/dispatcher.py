@@ -51,6 +51,7 @@ from cognition.events import (
     ErrorEvent,
     HumanMoveEvent,
     MemoryEvent,
+    PathEvent,
     PerceptionEvent,
     PlanEvent,
     SentenceEvent,
@@ -500,6 +501,9 @@ class Dispatcher:
             expected_comfort=expected, cell=cell, placed_cell=result.placed_cell, ok=result.ok,
             duration_s=round(duration, 3), detail=detail or result.detail,
         ))
+        if result.path is not None and result.path.points:
+            self._send(PathEvent(t=self.clock(), action=action.id, hz=result.path.hz,
+                                 points=result.path.points, marks=dict(result.path.marks)))
         if not result.ok:
             self._send(ErrorEvent(t=self.clock(), message=ERR_MOTION.format(
                 action=action.id, detail=result.detail or "unknown")))

@@ -7,7 +7,7 @@ for the board; the Dispatcher compares it with what it expected and corrects mis
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Literal, Protocol
 
 if TYPE_CHECKING:
@@ -60,6 +60,20 @@ class BoardObservation:
 
 
 @dataclass(frozen=True)
+class MotionPath:
+    """The end effector's path during one action, sampled at a fixed rate (the manipulation check).
+
+    `points[k]` is the (x, y, z) position in metres at `k / hz` seconds after the action began;
+    `marks` names moments of the action ("grasp", "release") as (index of the first point at or
+    after it, x, y, z). A body that has no arm (the text board) records none.
+    """
+
+    hz: float
+    points: tuple[tuple[float, float, float], ...]
+    marks: dict[str, tuple[int, float, float, float]] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
 class MotionResult:
     """Outcome of one embodied action; `placed_cell` is where a block actually landed."""
 
@@ -67,6 +81,7 @@ class MotionResult:
     duration_s: float
     placed_cell: Cell | None = None
     detail: str = ""
+    path: MotionPath | None = None
 
 
 class Embodiment(Protocol):

@@ -60,6 +60,17 @@ class ActionEvent(Event):
 
 
 @dataclass(frozen=True)
+class PathEvent(Event):
+    """The end effector's path of the action just reported (sampled at `hz`, metres)."""
+
+    kind: ClassVar[str] = "path"
+    action: str
+    hz: float
+    points: tuple[tuple[float, float, float], ...]
+    marks: dict[str, tuple[int, float, float, float]] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
 class HumanMoveEvent(Event):
     """The human's move as chosen, and whether the game accepted it."""
 
@@ -162,7 +173,7 @@ class EndEvent(Event):
 
 EVENT_TYPES: Mapping[str, type[Event]] = {
     cls.kind: cls
-    for cls in (ActionEvent, HumanMoveEvent, PerceptionEvent, PlanEvent, SentenceEvent,
+    for cls in (ActionEvent, PathEvent, HumanMoveEvent, PerceptionEvent, PlanEvent, SentenceEvent,
                 MemoryEvent, CorrectionEvent, ErrorEvent, EndEvent)
 }
 

@@ -9,6 +9,7 @@ limits) while blocks are simulated; a grasped block hangs from a fixed constrain
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import random
 import threading
@@ -38,6 +39,7 @@ from robot.gestures import (
     gesture_program,
 )
 from robot.motion import JointTrajectory, Waypoint
+from robot.path import PathRecorder
 from robot.scene import SceneBodies, SceneLayout, build_scene
 
 Vec3 = tuple[float, float, float]
@@ -160,6 +162,8 @@ class PyBulletEmbodiment:
         self._thread: int | None = None
         self._rng = random.Random(seed)
         self._trajectory: list[TrajectorySample] = []
+        #: each perform()'s end-effector path at 20 Hz, returned in its MotionResult
+        self._path = PathRecorder()
         self._events: list[tuple[float, str, str]] = []
         self._t = 0.0
         self._steps = 0
@@ -245,13 +249,18 @@ class PyBulletEmbodiment:
     # ------------------------------------------------------------------ protocol
     def perform(self, action: Action, params: BehaviourParameters, *, cell: Cell | None = None,
                 colour: Colour = "R", correct: Cell | None = None) -> MotionResult:
-        """Execute a task action or a gesture; the arm always ends at the safe pose."""
+        """Execute a task action or a gesture; the arm always ends at the safe pose.
+
+        The result carries the end effector's path (20 Hz) for the session record.
+        """
         self._begin()
         t0 = self._t
+        self._path.start(t0, self._ee)
         result = self._perform(action, params, cell, colour, correct)
+        path = self._path.finish()
         if self.clock is not None:
             self.clock.advance(self._t - t0)
-        return result
+        return dataclasses.replace(result, path=path) if self._t > t0 else result
 
     def _perform(self, action: Action, params: BehaviourParameters, cell: Cell | None,
                  colour: Colour, correct: Cell | None) -> MotionResult:
@@ -443,6 +452,7 @@ class PyBulletEmbodiment:
         before, self._samples = self._samples, self._samples + samples
         if ee is None:
             ee = self._ee
+            self._path.still(self._t, ee)
         self._trajectory.append(TrajectorySample(round(self._t, 6), float(ee[0]), float(ee[1]),
                                                  float(ee[2]), action))
         every = max(1, round(1.0 / (self.frame_hz * motion.DT)))
@@ -456,6 +466,7 @@ class PyBulletEmbodiment:
 
     def _play(self, traj: JointTrajectory, action: str) -> None:
         idx = self._chunks(len(traj.q) - 1, arm_only=True) if len(traj.q) > 1 else []
+        self._path.move(self._t, traj.dt, traj.q)
         positions = kinematics.fk_positions(traj.q if self.step_stride == 1 else traj.q[[0, *idx]])
         prev = 0
         for i, ee in zip(idx, positions[1:], strict=True):
@@ -576,9 +587,11 @@ class PyBulletEmbodiment:
         if abs(self._fingers - jaco2.GRIPPER_OPEN) > 1e-6:
             self._grip(jaco2.GRIPPER_OPEN, params, action)
         self._reach(to_grasp, params, action)
+        self._path.mark("grasp", self._ee)
         self._grip(jaco2.GRIPPER_CLOSED, params, action)
         self._attach(name)
         self._reach(to_release, params, action)
+        self._path.mark("release", self._ee)
         self._release(action)
         self._grip(jaco2.GRIPPER_OPEN, params, action)
         self._reach(motion.post_release(place, params, GRASP_OFFSET, place_yaw), params, action)

@@ -11,6 +11,9 @@ Cognition kinds
     action      a robot action: action, pole, verbal, role (task|complementary|motivational),
                 params (behavioural parameters), comfort (after), expected_comfort (plan's
                 prediction), cell, placed_cell, ok, duration_s, detail
+    path        the end effector's path of the action just before it (arm embodiments only):
+                action, hz, points ([x, y, z] in metres at k/hz s after the action began),
+                marks ({"grasp"|"release": [index of the first point at or after it, x, y, z]})
     human_move  the participant's move: cell, valid, board, reason
     perception  user emotion/attention with its source (camera|wizard|bot|sim|default), board,
                 comfort after the asynchronous effect, misaligned
@@ -76,6 +79,7 @@ SCHEMA: Mapping[str, Mapping[str, Field]] = {
         "cell": _f(INT, NONE), "placed_cell": _f(INT, NONE), "ok": _f(BOOL),
         "duration_s": _f(NUM), "detail": _f(STR),
     },
+    "path": {"action": _f(STR), "hz": _f(NUM), "points": _f(LIST), "marks": _f(DICT)},
     "human_move": {"cell": _f(INT), "valid": _f(BOOL), "board": _f(STR), "reason": _f(STR)},
     "perception": {
         "emotion": _f(STR), "attention": _f(STR), "source": _f(STR), "board": _f(STR),

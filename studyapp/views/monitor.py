@@ -12,6 +12,7 @@ from django.http import Http404, HttpRequest, HttpResponse
 from django.shortcuts import render
 
 from studyapp import roles
+from studyapp.data.behaviour import session_behaviour_table
 from studyapp.live import selectors as live_selectors
 from studyapp.live.inputs import ATTENTIONS, EMOTIONS
 
@@ -33,4 +34,5 @@ def monitor_session(request: HttpRequest, session_id: int) -> HttpResponse:
     return render(request, "studyapp/monitor_session.html", {
         "session": session, "can_act": roles.can_run(request.user), "emotions": EMOTIONS,
         "attentions": ATTENTIONS, "participant_token": session.participant.token,
+        "behaviour": session_behaviour_table(session=session),
     })

@@ -26,3 +26,12 @@ def bare_arm() -> Iterator[tuple[int, int]]:
     arm = p.loadURDF(str(urdf.asset_path()), useFixedBase=True, physicsClientId=client)
     yield client, arm
     p.disconnect(physicsClientId=client)
+
+
+@pytest.fixture(scope="module")
+def coarse() -> Iterator[PyBulletEmbodiment]:
+    """The pilots' fast physics (30 Hz steps, memoised board perception)."""
+    body = PyBulletEmbodiment(seed=0, physics_hz=30, memo_board=True)
+    body.setup()
+    yield body
+    body.close()

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import re
-from collections.abc import Iterator
 
 import numpy as np
 import pytest
@@ -16,14 +15,6 @@ from robot.embodiment import ERR_PHYSICS_HZ, PyBulletEmbodiment
 FAST = BehaviourParameters(velocity="high", acceleration="high", amplitude="low")
 SLOW = BehaviourParameters(velocity="low", acceleration="low", amplitude="high", trajectory="indirect")
 SCRIPT = (("pick_place_precise", 4, FAST), ("pick_place_wrong", 0, SLOW), ("replace_human", 8, FAST))
-
-
-@pytest.fixture(scope="module")
-def coarse() -> Iterator[PyBulletEmbodiment]:
-    body = PyBulletEmbodiment(seed=0, physics_hz=30, memo_board=True)
-    body.setup()
-    yield body
-    body.close()
 
 
 def _play(body: PyBulletEmbodiment, seed: int = 5) -> tuple[list[tuple[bool, int | None, str, float]], object]:

@@ -16,6 +16,7 @@ from typing import Any
 from django.db.models import Prefetch, QuerySet
 
 from questionnaires.models import Answer, Response
+from studyapp.data.behaviour import behaviour_measures, rounded
 from studyapp.models import CodeAssignment, Participant, Session, SessionEvent, Study
 
 BFI = "bfi10"
@@ -158,6 +159,24 @@ def events_rows(study: Study, options: ExportOptions) -> Iterator[dict[str, Any]
             }
 
 
+def behaviour_rows(study: Study, options: ExportOptions) -> Iterator[dict[str, Any]]:
+    """behaviour.csv — what the robot did in each played session (the manipulation check)."""
+    for s in _sessions(study, options):
+        rows = SessionEvent.objects.filter(session=s, attempt=s.attempt, kind__in=("start", "action", "path"))
+        events = list(rows.order_by("seq").values_list("kind", "payload"))
+        start = next((payload for kind, payload in events if kind == "start"), None)
+        if start is None:
+            continue  # never played: nothing to measure
+        yield {
+            "participant": s.participant.code, "condition": s.participant.condition.key,
+            "session_index": s.index, "personality": s.personality.label,
+            "w_c": s.personality.w_c, "w_e": s.personality.w_e, "w_a": s.personality.w_a,
+            "pilot": s.participant.pilot, "status": s.status, "embodiment": start.get("embodiment", ""),
+            "pole_rule": start.get("pole_rule", ""),
+            **rounded(behaviour_measures(events)),
+        }
+
+
 def codes_rows(study: Study, options: ExportOptions) -> Iterator[dict[str, Any]]:
     """codes.csv — thematic codes given to the open answers of the exported sessions."""
     sessions = {s.pk: s for s, _, _ in _completed(study, options)}
@@ -184,5 +203,6 @@ FILE_ROWS = {
     "responses_long.csv": responses_long_rows,
     "scores_wide.csv": scores_wide_rows,
     "events.csv": events_rows,
+    "behaviour.csv": behaviour_rows,
     "codes.csv": codes_rows,
 }

@@ -55,3 +55,32 @@ def sent(monkeypatch):
     out: list[tuple[tuple[str, ...], dict]] = []
     monkeypatch.setattr(events_bus, "_send_now", lambda groups, message, wait: out.append((groups, message)))
     return out
+
+
+@pytest.fixture
+def clicking_bot():
+    """bot(session_id, stop, moves): a thread that clicks the first legal cell whenever it is the
+    human's turn (through Redis, as the participant page does) until ``stop`` is set."""
+    import threading
+    import time
+
+    from cognition.game import GamePlayer, parse_board
+    from studyapp.live import state as live_state
+
+    def start(session_id: int, stop: threading.Event, moves: list[int]) -> threading.Thread:
+        def run() -> None:
+            while not stop.is_set():
+                state = live_state.get_state(session_id)
+                if state.get("turn") == "human":
+                    cells = parse_board(state["board"])
+                    legal = GamePlayer(cells).legal_cells("B") or [i for i, c in enumerate(cells) if c is None]
+                    live_state.push_move(session_id, legal[0])
+                    moves.append(legal[0])
+                    time.sleep(0.1)
+                time.sleep(0.01)
+
+        thread = threading.Thread(target=run, daemon=True)
+        thread.start()
+        return thread
+
+    return start

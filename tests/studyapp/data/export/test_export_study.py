@@ -51,7 +51,8 @@ def _read(out, name):
 def test_files_columns_and_codebook(collected, tmp_path):
     call_command("export_study", "paper", "--out", str(tmp_path))
     book = _read(tmp_path, "codebook.csv")
-    for name in ("participants.csv", "sessions.csv", "responses_long.csv", "scores_wide.csv", "events.csv"):
+    for name in ("participants.csv", "sessions.csv", "responses_long.csv", "scores_wide.csv", "events.csv",
+                 "behaviour.csv"):
         frame = _read(tmp_path, name)
         assert list(frame.columns) == codebook.columns(name)
         documented = book[book.file == name]

@@ -4,7 +4,6 @@ it keeps, and a resume from the last consistent board after an interruption."""
 from __future__ import annotations
 
 import threading
-import time
 
 import pytest
 
@@ -21,25 +20,6 @@ pytestmark = pytest.mark.django_db(transaction=True)
 CONFIG = LiveConfig(embodiment="text", viewer=False, heartbeat_s=3600, stale_after_s=5, poll_s=0.02)
 
 
-def _bot(session_id: int, stop: threading.Event, moves: list[int]) -> threading.Thread:
-    from cognition.game import GamePlayer, parse_board
-
-    def run() -> None:
-        while not stop.is_set():
-            state = live_state.get_state(session_id)
-            if state.get("turn") == "human":
-                cells = parse_board(state["board"])
-                legal = GamePlayer(cells).legal_cells("B") or [i for i, c in enumerate(cells) if c is None]
-                live_state.push_move(session_id, legal[0])
-                moves.append(legal[0])
-                time.sleep(0.1)
-            time.sleep(0.01)
-
-    thread = threading.Thread(target=run, daemon=True)
-    thread.start()
-    return thread
-
-
 def _start(participant) -> Session:
     from studyapp.journey.sessions import session_start
 
@@ -47,10 +27,10 @@ def _start(participant) -> Session:
     return session_start(session=session)
 
 
-def test_a_whole_game_is_stored_event_for_event(redis, participant, sent):
+def test_a_whole_game_is_stored_event_for_event(redis, participant, sent, clicking_bot):
     session = _start(participant)
     stop, moves = threading.Event(), []
-    _bot(session.pk, stop, moves)
+    clicking_bot(session.pk, stop, moves)
     try:
         outcome = run_live_session(session.pk, config=CONFIG, worker="w-test")
     finally:
@@ -70,7 +50,7 @@ def test_a_whole_game_is_stored_event_for_event(redis, participant, sent):
     assert run_live_session(session.pk, config=CONFIG, worker="w-again").result == "skipped"  # idempotent
 
 
-def test_resume_continues_from_the_last_board(redis, participant, sent, monkeypatch):
+def test_resume_continues_from_the_last_board(redis, participant, sent, monkeypatch, clicking_bot):
     session = _start(participant)
     stop, moves = threading.Event(), []
     real_pop = live_state.pop_move
@@ -84,7 +64,7 @@ def test_resume_continues_from_the_last_board(redis, participant, sent, monkeypa
     from studyapp import tasks
 
     monkeypatch.setattr(tasks.run_session, "delay_on_commit", lambda sid: None)  # this test runs it itself
-    _bot(session.pk, stop, moves)
+    clicking_bot(session.pk, stop, moves)
     try:
         first = run_live_session(session.pk, config=CONFIG, worker="w1")
         assert first.result == "aborted" and "interrupted" in first.detail
@@ -108,7 +88,7 @@ def test_resume_continues_from_the_last_board(redis, participant, sent, monkeypa
     assert end.payload["valid"] is True
 
 
-def test_the_study_pole_rule_drives_the_live_game(redis, participant, sent):
+def test_the_study_pole_rule_drives_the_live_game(redis, participant, sent, clicking_bot):
     """A study that keeps the catalogue rule: each action the robot has the pole of shows that pole."""
     from cognition.actions import get_action
     from cognition.personality import Personality
@@ -118,7 +98,7 @@ def test_the_study_pole_rule_drives_the_live_game(redis, participant, sent):
     study.save(update_fields=["pole_rule"])
     session = _start(participant)
     stop, moves = threading.Event(), []
-    _bot(session.pk, stop, moves)
+    clicking_bot(session.pk, stop, moves)
     try:
         assert run_live_session(session.pk, config=CONFIG, worker="w-test").result == "completed"
     finally:

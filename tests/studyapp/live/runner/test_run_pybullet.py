@@ -72,3 +72,41 @@ def test_resume_rebuilds_the_stored_board_in_the_simulation():
         assert sum(c is not None for c in seen) == 3
     finally:
         body.close()
+
+
+@pytest.mark.django_db(transaction=True)
+def test_a_whole_arm_session_stores_its_paths_and_its_behaviour_is_exported(redis, participant, sent, client,
+                                                                            researcher, tmp_path, clicking_bot):
+    """Manipulation check from the logs: 20 Hz paths stored, measured, exported and shown."""
+    import pandas as pd
+    from django.urls import reverse
+
+    from studyapp.data.behaviour import LABELS, session_behaviour
+    from studyapp.data.export.rows import ExportOptions
+    from studyapp.data.export.writers import export_study
+    from studyapp.journey.sessions import session_start
+
+    session = session_start(session=participant.sessions.get())
+    stop = threading.Event()
+    clicking_bot(session.pk, stop, [])
+    config = LiveConfig(embodiment="pybullet", viewer=False, realtime=False, physics_hz=30, memo_board=True,
+                        heartbeat_s=3600, poll_s=0.02)
+    try:
+        assert run_live_session(session.pk, config=config, worker="w-pb").result == "completed"
+    finally:
+        stop.set()
+    paths = [e.payload for e in SessionEvent.objects.filter(session=session, kind="path")]
+    placements = [p for p in paths if p["action"].startswith("pick_place")]
+    assert placements and all(p["hz"] == 20.0 and {"grasp", "release"} <= set(p["marks"]) for p in placements)
+    measures = session_behaviour(session=Session.objects.get(pk=session.pk))
+    assert measures["n_paths"] == len(paths) and measures["peak_speed"] > 0 and measures["straightness"] >= 1
+
+    export_study(study=participant.study, out_dir=tmp_path, options=ExportOptions())
+    row = pd.read_csv(tmp_path / "behaviour.csv").iloc[0]
+    assert row.participant == participant.code and row.embodiment == "pybullet" and row.pole_rule == "weighted"
+    assert row.n_paths == len(paths) and row.peak_speed == pytest.approx(measures["peak_speed"], abs=1e-4)
+    assert "behaviour.csv" in set(pd.read_csv(tmp_path / "codebook.csv").file)
+
+    client.force_login(researcher)
+    page = client.get(reverse("dashboard:monitor_session", args=[session.pk])).content.decode()
+    assert LABELS["peak_speed"] in page and LABELS["straightness"] in page
