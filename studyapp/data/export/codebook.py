@@ -90,7 +90,7 @@ FILES: Mapping[str, list[Column]] = {
     "events.csv": [
         PARTICIPANT, SESSION_INDEX,
         _c("t", "float", ">= 0", "Seconds since the session started"),
-        _c("kind", "string", "action, human_move, perception, plan, sentence, memory, correction, error, end, …",
+        _c("kind", "string", "action, path, human_move, perception, plan, sentence, memory, correction, error, end, …",
            "Event type (schema in studyapp/event_schema.py)"),
         _c("action", "string", "catalogue action id or empty", "Robot action of the event"),
         _c("pole", "string", "HC, LC, HE, LE, HA, LA or empty", "Personality pole the action expresses"),
