@@ -15,6 +15,7 @@ from cognition.clock import Clock
 from cognition.dispatcher import Dispatcher, DispatcherConfig, PoleRule
 from cognition.embodiment import Embodiment, HumanPlayer
 from cognition.events import Emit
+from cognition.memory.episodic import EpisodicMemory
 from cognition.parameters import ParameterGenerator
 from cognition.perception.user_state import UserPerception
 from cognition.personality import Personality
@@ -40,10 +41,12 @@ class DispatcherEdges:
 
 def build_dispatcher(personality: Personality, *, verbal: bool, seed: int, engine: str | PlannerEngine,
                      edges: DispatcherEdges, snapshot: Mapping[str, Any] | None = None,
-                     pole_rule: PoleRule = "weighted") -> Dispatcher:
+                     pole_rule: PoleRule = "weighted", episodic: Mapping[str, Any] | None = None) -> Dispatcher:
     """A new Dispatcher seeded from ``seed``, or the one ``snapshot`` stored (it carries its own rng).
 
-    ``pole_rule`` is the study's choice of which pole drives each action (`DispatcherConfig`).
+    ``pole_rule`` is the study's choice of which pole drives each action (`DispatcherConfig`);
+    ``episodic`` a stored Episodic Memory (`EpisodicMemory.to_dict`) a new game starts from, e.g.
+    the one the participant's previous session ended with (None: the packaged initial table).
     """
     prospection = Prospection(personality, verbal=verbal, engine=engine, rng=stream(seed, "prospection"))
     parts: dict[str, Any] = dict(
@@ -53,4 +56,6 @@ def build_dispatcher(personality: Personality, *, verbal: bool, seed: int, engin
     )
     if snapshot:
         return Dispatcher.resume(snapshot, **parts)
-    return Dispatcher(personality=personality, verbal=verbal, rng=stream(seed, "dispatcher"), **parts)
+    memory = EpisodicMemory.from_dict(episodic, verbal=verbal) if episodic is not None else None
+    return Dispatcher(personality=personality, verbal=verbal, rng=stream(seed, "dispatcher"), episodic=memory,
+                      **parts)

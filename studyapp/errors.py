@@ -13,6 +13,9 @@ UNKNOWN_STUDY = "There is no study with the slug {slug!r}."
 DUPLICATE_STUDY_SLUG = "A study with the slug {slug!r} already exists."
 NO_CONDITIONS = "A study needs at least one condition."
 UNKNOWN_POLE_RULE = "Unknown pole rule {rule!r}: choose 'weighted' (the paper's) or 'catalogue'."
+UNKNOWN_MEMORY_PERSISTENCE = (
+    "Unknown memory setting {value!r}: choose 'participant' (carried over, the paper's) or 'session' (fresh)."
+)
 NO_PERSONALITIES = "A study needs at least one personality."
 DUPLICATE_PERSONALITY = "Personality label {label!r} is used twice."
 DUPLICATE_CONDITION = "Condition key {key!r} is used twice."

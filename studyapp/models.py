@@ -25,6 +25,14 @@ class PoleRule(models.TextChoices):
     CATALOGUE = "catalogue", "Catalogue pole: an action expresses its own pole when the robot has it"
 
 
+class MemoryPersistence(models.TextChoices):
+    """Where a session's Episodic Memory starts."""
+
+    PARTICIPANT = ("participant",
+                   "Carried over: a session starts from the memory the participant's last session ended with")
+    SESSION = "session", "Fresh: every session starts from the initial memory"
+
+
 class Study(models.Model):
     """A study: its design (conditions, personalities, schedule) and its settings."""
 
@@ -52,6 +60,10 @@ class Study(models.Model):
     pole_rule = models.CharField(
         max_length=12, choices=PoleRule.choices, default=PoleRule.WEIGHTED,
         help_text="Which of the robot's poles shapes each action's behavioural parameters.",
+    )
+    memory_persistence = models.CharField(
+        max_length=12, choices=MemoryPersistence.choices, default=MemoryPersistence.PARTICIPANT,
+        help_text="Whether the robot's Episodic Memory of a participant carries over from one session to the next.",
     )
     created_at = models.DateTimeField(auto_now_add=True)
     created_by = models.ForeignKey(

@@ -10,7 +10,7 @@ from questionnaires import errors as q_errors
 from questionnaires.instruments import DEFAULT_INSTRUMENTS, registry, researcher_label
 from questionnaires.services import REQUIRED_INSTRUMENT
 from studyapp.design.services import PAPER_CONDITIONS, PersonalitySpec
-from studyapp.models import PoleRule, Study
+from studyapp.models import MemoryPersistence, PoleRule, Study
 
 CUSTOM_LINE_HELP = "One personality per line, as 'LABEL: C=1,E=-1,A=0'. Leave empty for the paper's 12."
 BAD_CUSTOM_LINE = "Line {n}: {error}"
@@ -51,6 +51,12 @@ class StudyCreateForm(forms.Form):
         help_text="With two expressed traits, which pole shapes how an action is executed. The weighted draw "
                   "is the paper's rule; the catalogue pole makes every placement show the action's own trait.",
     )
+    memory_persistence = forms.ChoiceField(
+        choices=MemoryPersistence.choices, initial=MemoryPersistence.PARTICIPANT, required=False,
+        label="The robot's memory of a participant",
+        help_text="Carried over, the robot's Episodic Memory learns each participant's reactions across their sessions "
+                  "(as the paper's architecture tailors itself to the user); fresh, every session starts alike.",
+    )
     personalities = forms.CharField(
         widget=forms.Textarea(attrs={"rows": 4}), required=False, help_text=CUSTOM_LINE_HELP
     )
@@ -65,6 +71,10 @@ class StudyCreateForm(forms.Form):
     def clean_pole_rule(self) -> str:
         """Left out, a study takes the paper's rule."""
         return self.cleaned_data["pole_rule"] or PoleRule.WEIGHTED
+
+    def clean_memory_persistence(self) -> str:
+        """Left out, a study carries memory over (the paper's)."""
+        return self.cleaned_data["memory_persistence"] or MemoryPersistence.PARTICIPANT
 
     def clean_personalities(self) -> list[PersonalitySpec] | None:
         """Parse custom lines with the cognition library's parser, so errors read the same."""

@@ -18,6 +18,7 @@ from studyapp.design import schedule
 from studyapp.errors import StudyError
 from studyapp.models import (
     Condition,
+    MemoryPersistence,
     Participant,
     Personality,
     PoleRule,
@@ -170,12 +171,14 @@ def study_create(
     instruments: Sequence[str] | None = None,
     webcam: bool = False,
     pole_rule: str = PoleRule.WEIGHTED,
+    memory_persistence: str = MemoryPersistence.PARTICIPANT,
 ) -> Study:
     """Create a study with its design and its whole counterbalanced schedule, or nothing at all.
 
     ``instruments``: what is asked after each session (None: the paper's BFI-10 + open question);
     ``webcam``: participants are asked for their camera so the robot perceives their emotion;
-    ``pole_rule``: which of the robot's poles shapes each action (`cognition.dispatcher.POLE_RULES`).
+    ``pole_rule``: which of the robot's poles shapes each action (`cognition.dispatcher.POLE_RULES`);
+    ``memory_persistence``: whether the robot's Episodic Memory of a participant carries over.
     """
     personalities = list(personalities if personalities is not None else paper_personalities())
     _validate_design(conditions, personalities, sessions_per_participant)
@@ -183,6 +186,8 @@ def study_create(
         raise StudyError(errors.DUPLICATE_STUDY_SLUG.format(slug=slug))
     if pole_rule not in PoleRule.values:
         raise StudyError(errors.UNKNOWN_POLE_RULE.format(rule=pole_rule))
+    if memory_persistence not in MemoryPersistence.values:
+        raise StudyError(errors.UNKNOWN_MEMORY_PERSISTENCE.format(value=memory_persistence))
     study = Study.objects.create(
         name=name,
         slug=slug,
@@ -195,13 +200,14 @@ def study_create(
         created_by=created_by,
         webcam=webcam,
         pole_rule=pole_rule,
+        memory_persistence=memory_persistence,
     )
     if instruments is not None:
         _set_instruments(study, instruments, created_by)
     _write_design(study, conditions, personalities)
     audit_record(actor=created_by, study=study, action="study_create", target=slug,
                  details={"conditions": [c.key for c in conditions], "personalities": len(personalities),
-                          "pole_rule": pole_rule})
+                          "pole_rule": pole_rule, "memory_persistence": memory_persistence})
     return study
 
 

@@ -26,7 +26,9 @@ Cognition kinds
 Session kinds
     start       an attempt begins: personality (text and weights), condition, verbal, seed,
                 attempt, language, threshold, initial comfort, resumed, embodiment,
-                generator?, pole_rule (which pole drives each action: weighted|catalogue)
+                generator?, pole_rule (which pole drives each action: weighted|catalogue),
+                memory_persistence (participant|session), memory_from (the index of the
+                session whose final Episodic Memory this game starts from, or None)
     speech      what the browser speaks: text, lang (BCP-47), volume, rate, pitch
     sound       the Not-Speaking turn chime: notes_hz, note_s, gap_s, volume
     turn        whose turn it is now: turn (robot|human), board
@@ -103,6 +105,7 @@ SCHEMA: Mapping[str, Mapping[str, Field]] = {
         "seed": _f(INT), "attempt": _f(INT), "language": _f(STR), "threshold": _f(NUM),
         "comfort": _f(DICT), "resumed": _f(BOOL), "embodiment": _f(STR),
         "generator": _f(STR, required=False), "pole_rule": _f(STR),
+        "memory_persistence": _f(STR), "memory_from": _f(INT, NONE),
     },
     "speech": {"text": _f(STR), "lang": _f(STR), "volume": _f(NUM), "rate": _f(NUM),
                "pitch": _f(NUM), "action": _f(STR, NONE, required=False)},

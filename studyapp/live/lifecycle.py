@@ -159,11 +159,19 @@ def session_abort(*, session_id: int, reason: str, actor: Any) -> Session:
 
 
 @transaction.atomic
-def session_game_over(*, session_id: int, t: float) -> Session:
-    """The board is complete: the questionnaire comes next (the participant page follows)."""
+def session_game_over(*, session_id: int, t: float, episodic_end: dict[str, Any] | None = None) -> Session:
+    """The board is complete: the questionnaire comes next (the participant page follows).
+
+    ``episodic_end``: the Episodic Memory the game ended with, kept for the participant's next
+    session when the study carries memory over.
+    """
     session = session_finish_game(session=Session.objects.get(pk=session_id))
     session.worker = ""
-    session.save(update_fields=["worker"])
+    fields = ["worker"]
+    if episodic_end is not None:
+        session.memory = {**(session.memory or {}), "episodic_end": episodic_end}
+        fields.append("memory")
+    session.save(update_fields=fields)
     event_record(session_id=session_id, kind="status", t=t,
                  payload={"status": Session.Status.QUESTIONNAIRE, "reason": "board complete", "by": "worker"})
     return session

@@ -8,7 +8,7 @@ from typing import Any
 from django.db.models import QuerySet
 
 from studyapp.live import events as event_schema
-from studyapp.models import Participant, Session, SessionEvent
+from studyapp.models import MemoryPersistence, Participant, Session, SessionEvent
 
 ACTIVE_STATUSES = (Session.Status.RUNNING, Session.Status.PAUSED, Session.Status.INTERRUPTED)
 OPEN_STATUSES = (Session.Status.SCHEDULED, *ACTIVE_STATUSES)
@@ -46,6 +46,23 @@ def session_for_monitor(*, session_id: int) -> Session | None:
     """One session with what the monitor header shows."""
     return (Session.objects.select_related("participant__study", "participant__condition", "personality")
             .filter(pk=session_id).first())
+
+
+def carried_memory(*, session: Session) -> tuple[dict[str, Any] | None, int | None]:
+    """The Episodic Memory a new game starts from, and the index of the session it comes from.
+
+    When the study carries memory over, it is the one the participant's latest earlier session
+    ended its game with; otherwise (or for a first session) (None, None): the initial table.
+    """
+    if session.participant.study.memory_persistence != MemoryPersistence.PARTICIPANT:
+        return None, None
+    earlier = (Session.objects.filter(participant_id=session.participant_id, index__lt=session.index)
+               .exclude(memory=None).order_by("-index").only("index", "memory"))
+    for previous in earlier:
+        end = (previous.memory or {}).get("episodic_end")
+        if end:
+            return end, previous.index
+    return None, None
 
 
 @dataclass(frozen=True)

@@ -19,6 +19,7 @@ from cognition.play import reproducible_engine
 from studyapp.live import lifecycle
 from studyapp.live.runner.config import LiveConfig
 from studyapp.live.runner.edges import EventSink, build_embodiment, build_sentences, shared_generator, start_payload
+from studyapp.live.selectors import carried_memory
 from studyapp.models import Session
 from studyapp.pilot.bot import SimulatedParticipant
 
@@ -70,8 +71,10 @@ def play_pilot_game(*, session: Session, bot: SimulatedParticipant, config: Live
     edges = DispatcherEdges(embodiment=embodiment, human=bot, perception=bot, generator=shared_generator(),
                             sentences=build_sentences(verbal, seed, sink.llm_failure), clock=clock, emit=sink,
                             language=study.language)
+    episodic, memory_from = carried_memory(session=session)
     dispatcher = build_dispatcher(personality, verbal=verbal, seed=seed, edges=edges,
-                                  engine=reproducible_engine(config.planner), pole_rule=study.pole_rule)
+                                  engine=reproducible_engine(config.planner), pole_rule=study.pole_rule,
+                                  episodic=episodic)
     try:
         embodiment.setup()
         embodiment.reset(seed)
@@ -79,10 +82,10 @@ def play_pilot_game(*, session: Session, bot: SimulatedParticipant, config: Live
         assert dispatcher.comfort is not None
         sink.session_event("start", start_payload(session=session, personality=personality, verbal=verbal,
                                                   prospection=dispatcher.prospection, comfort=dispatcher.comfort,
-                                                  resumed=False, embodiment=name))
+                                                  resumed=False, embodiment=name, memory_from=memory_from))
         end = dispatcher.run()
     finally:
         embodiment.close()
-    lifecycle.session_game_over(session_id=session.pk, t=clock())
+    lifecycle.session_game_over(session_id=session.pk, t=clock(), episodic_end=dispatcher.episodic.to_dict())
     return GameResult(board=end.board, valid=end.valid, events=sink.count, sim_seconds=clock(),
                       timings=dict(getattr(embodiment, "timings", {})))

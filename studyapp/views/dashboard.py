@@ -55,6 +55,7 @@ def study_create(request: HttpRequest) -> HttpResponse:
                 instruments=data["instruments"],
                 webcam=data["webcam"],
                 pole_rule=data["pole_rule"],
+                memory_persistence=data["memory_persistence"],
             )
         except StudyError as exc:
             form.add_error(None, exc.message)

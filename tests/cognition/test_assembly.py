@@ -60,3 +60,18 @@ def test_snapshot_resumes_through_the_builder():
     end = resumed.run()
     assert end.valid and end.board.count("R") + end.board.count("B") == 9
     assert any(e.kind == "plan" and e.reason == "resume" for e in events)
+
+
+def test_a_new_game_can_start_from_a_stored_episodic_memory():
+    """The participant's previous session's memory: the new game learns on from it."""
+    events: list = []
+    edges, _, _ = _edges(5, events)
+    first = build_dispatcher(PERSONALITY, verbal=False, seed=5, engine=reproducible_engine("kairos"), edges=edges)
+    first.run()
+    learned = json.loads(json.dumps(first.episodic.to_dict()))
+    assert learned != build_dispatcher(PERSONALITY, verbal=False, seed=6, engine=reproducible_engine("kairos"),
+                                       edges=edges).episodic.to_dict()  # the game taught it something
+    edges, _, _ = _edges(6, [])
+    second = build_dispatcher(PERSONALITY, verbal=False, seed=6, engine=reproducible_engine("kairos"), edges=edges,
+                              episodic=learned)
+    assert second.episodic.to_dict() == learned

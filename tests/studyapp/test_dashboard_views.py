@@ -66,6 +66,7 @@ def test_create_study_via_form_paper_and_custom(client, researcher):
         "sessions_per_participant": 2, "participants_per_condition": 6, "seed": 3,
         "consent_text": "ok", "personalities": "EXT: C=0,E=1,A=0\nINT: C=0,E=-1,A=0",
         "instruments": ["open_impression", "godspeed", "bfi10"], "webcam": "on", "pole_rule": "catalogue",
+        "memory_persistence": "session",
     })
     assert resp.status_code == 302
     study = Study.objects.get(slug="mine")
@@ -76,7 +77,8 @@ def test_create_study_via_form_paper_and_custom(client, researcher):
     assert "0 / 3" in page  # EXT at session 1: none enrolled of 3 planned
     assert ("After each session: bfi10 — Your impression of the robot; godspeed — Godspeed questionnaire; "
             "open_impression — In your own words · webcam asked") in page
-    assert study.pole_rule == "catalogue"
+    assert study.pole_rule == "catalogue" and study.memory_persistence == "session"
+    assert "memory of a participant: Fresh: every session starts from the initial memory" in page
     assert "Pole of each action: Catalogue pole: an action expresses its own pole when the robot has it" in page
 
 

@@ -55,15 +55,18 @@ def generator_label(generator: ParameterGenerator) -> str:
 
 
 def start_payload(*, session: Session, personality: Personality, verbal: bool, prospection: Any, comfort: Any,
-                  resumed: bool, embodiment: str) -> dict[str, Any]:
-    """The ``start`` event every game records first (live or pilot): what the robot is and begins with."""
+                  resumed: bool, embodiment: str, memory_from: int | None = None) -> dict[str, Any]:
+    """The ``start`` event every game records first (live or pilot): what the robot is and begins with,
+    and the study's design choices that shape it (pole rule, memory carried over from which session)."""
+    study = session.participant.study
     return {
         "generator": generator_label(shared_generator()),
         "personality": personality.as_text(), "weights": personality.to_dict(),
         "condition": session.participant.condition.key, "verbal": verbal, "seed": int(session.seed),
-        "attempt": session.attempt, "language": session.participant.study.language,
+        "attempt": session.attempt, "language": study.language,
         "threshold": float(prospection.model.threshold), "comfort": comfort.to_dict(), "resumed": resumed,
-        "embodiment": embodiment, "pole_rule": session.participant.study.pole_rule,
+        "embodiment": embodiment, "pole_rule": study.pole_rule, "memory_persistence": study.memory_persistence,
+        "memory_from": memory_from,
     }
 
 

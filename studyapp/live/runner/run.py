@@ -29,6 +29,7 @@ from cognition.personality import Personality
 from studyapp.infra.config import viewer_address
 from studyapp.live import bus as events_bus
 from studyapp.live import lifecycle
+from studyapp.live import selectors as live_selectors
 from studyapp.live import state as live_state
 from studyapp.live.runner.config import ERR_LOST, LiveConfig, SessionStopped
 from studyapp.live.runner.controls import Controls
@@ -158,9 +159,10 @@ def _start(run: LiveRun) -> Dispatcher:
     seed, verbal = int(session.seed), bool(session.participant.condition.verbal)
     run.embodiment.setup()
     run.embodiment.reset(seed)
+    episodic, memory_from = (None, None) if snapshot else live_selectors.carried_memory(session=session)
     dispatcher = build_dispatcher(run.personality, verbal=verbal, seed=seed, engine=run.config.planner,
                                   edges=run.edges, snapshot=snapshot,
-                                  pole_rule=session.participant.study.pole_rule)
+                                  pole_rule=session.participant.study.pole_rule, episodic=episodic)
     if snapshot:
         restore_board(run.inner, snapshot)
     run.heartbeat.start()
@@ -172,7 +174,8 @@ def _start(run: LiveRun) -> Dispatcher:
     live_state.set_state(session.pk, turn="robot", paused="")
     run.sink.session_event("start", start_payload(
         session=session, personality=run.personality, verbal=verbal, prospection=dispatcher.prospection,
-        comfort=dispatcher.comfort, resumed=bool(snapshot), embodiment=run.embodiment_name))
+        comfort=dispatcher.comfort, resumed=bool(snapshot), embodiment=run.embodiment_name,
+        memory_from=memory_from))
     return dispatcher
 
 
@@ -189,7 +192,7 @@ def _play(run: LiveRun) -> RunOutcome:
             if not more:
                 break
         end = dispatcher.end_event
-        lifecycle.session_game_over(session_id=pk, t=run.clock())
+        lifecycle.session_game_over(session_id=pk, t=run.clock(), episodic_end=dispatcher.episodic.to_dict())
         return RunOutcome(pk, "completed", end.board if end else "")
     except SessionStopped as stop:
         return RunOutcome(pk, "lost" if str(stop) == ERR_LOST else "aborted", str(stop))

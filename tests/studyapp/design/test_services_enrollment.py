@@ -100,7 +100,11 @@ def test_duplicate_slug_and_unknown_slug(paper_study):
     with pytest.raises(StudyError) as exc:
         services.study_create(name="Rule", slug="rule", pole_rule="strongest")
     assert exc.value.message == errors.UNKNOWN_POLE_RULE.format(rule="strongest")
-    assert services.study_create(name="New", slug="new").pole_rule == "weighted"  # the paper's rule by default
+    with pytest.raises(StudyError) as exc:
+        services.study_create(name="Mem", slug="mem", memory_persistence="forever")
+    assert exc.value.message == errors.UNKNOWN_MEMORY_PERSISTENCE.format(value="forever")
+    new = services.study_create(name="New", slug="new")
+    assert (new.pole_rule, new.memory_persistence) == ("weighted", "participant")  # the paper-closest defaults
     with pytest.raises(StudyError) as exc:
         selectors.study_get(slug="nope")
     assert exc.value.message == errors.UNKNOWN_STUDY.format(slug="nope")

@@ -108,3 +108,36 @@ def test_the_study_pole_rule_drives_the_live_game(redis, participant, sent, clic
     poles = Personality.parse(session.personality.as_text).poles()
     owned = [r.payload for r in rows if r.kind == "action" and get_action(r.payload["action"]).pole in poles]
     assert owned and all(a["pole"] == get_action(a["action"]).pole for a in owned)
+
+
+@pytest.mark.parametrize("persistence", ["participant", "session"])
+def test_the_next_session_starts_from_the_memory_the_last_one_ended_with(redis, sent, clicking_bot, persistence):
+    """Memory carried over (the paper's: tailored to the user) or fresh, as the study says, and recorded."""
+    from django.utils import timezone
+
+    from studyapp.design import services
+    from studyapp.journey.sessions import session_start
+    from studyapp.live.selectors import carried_memory
+    from studyapp.models import Study
+
+    study = services.study_create(name="Two", slug="two", seed=3, status=Study.Status.OPEN, sessions_per_participant=2,
+                                  participants_per_condition=1, memory_persistence=persistence)
+    participant = services.participant_enroll(study=study)
+    participant.consent_at = participant.demographics_at = timezone.now()
+    participant.save()
+    first, second = participant.sessions.order_by("index")
+    session_start(session=first)
+    stop = threading.Event()
+    clicking_bot(first.pk, stop, [])
+    try:
+        assert run_live_session(first.pk, config=CONFIG, worker="w-test").result == "completed"
+    finally:
+        stop.set()
+    first.refresh_from_db()
+    ended = first.memory["episodic_end"]
+    assert ended["condition"] == ("speaking" if participant.condition.verbal else "not_speaking")
+    start = SessionEvent.objects.get(session=first, kind="start").payload
+    assert start["memory_persistence"] == persistence and start["memory_from"] is None  # a first session
+    second = Session.objects.select_related("participant__study").get(pk=second.pk)
+    expected = (ended, 1) if persistence == "participant" else (None, None)
+    assert carried_memory(session=second) == expected
