@@ -62,4 +62,5 @@ def report_input(*, study: Study, include_pilot: bool = False, min_theme_count: 
         seed=int(study.seed),
         include_pilot=include_pilot,
         min_theme_count=min_theme_count,
+        design={"pole_rule": study.pole_rule, "memory_persistence": study.memory_persistence},
     )

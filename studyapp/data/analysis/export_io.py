@@ -15,6 +15,8 @@ from studyapp.data.analysis.schema import ReportInput
 SCORES_FILE = "scores_wide.csv"
 RESPONSES_FILE = "responses_long.csv"
 CODES_FILE = "codes.csv"
+BEHAVIOUR_FILE = "behaviour.csv"
+DESIGN_COLUMNS = ("pole_rule", "memory_persistence")
 MISSING_FILE = "export directory {directory} has no {name}"
 
 # Text columns must stay text even when every value looks numeric (participant "001").
@@ -45,7 +47,21 @@ def read_export(directory: Path, *, study: str = "study", seed: int = 0,
         responses_long=_read(directory / RESPONSES_FILE),
         codes=_read(codes_path) if codes_path.exists() else None,
         study=study, seed=seed, include_pilot=include_pilot,
+        design=_design(directory / BEHAVIOUR_FILE),
     )
+
+
+def _design(behaviour_csv: Path) -> dict[str, str]:
+    """The design choices the sessions recorded, when every played session agrees on each."""
+    if not behaviour_csv.exists():
+        return {}
+    frame = pd.read_csv(behaviour_csv, dtype=str, keep_default_na=False)
+    out = {}
+    for column in DESIGN_COLUMNS:
+        values = set(frame[column]) - {""} if column in frame else set()
+        if len(values) == 1:
+            out[column] = values.pop()
+    return out
 
 
 def write_input(data: ReportInput, directory: Path) -> list[Path]:

@@ -7,7 +7,7 @@ with them after the data change; numbers follow APA style (no leading zero for p
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 
 import pandas as pd
 
@@ -92,9 +92,33 @@ def _reliability_clause(reliability: pd.DataFrame) -> str:
     )
 
 
+#: how the methods paragraph states each robot design choice (analysis never imports studyapp models)
+DESIGN_SENTENCES: dict[str, dict[str, str]] = {
+    "pole_rule": {
+        "weighted": "each action's behavioural parameters came from one of the robot's expressed poles, "
+                    "drawn by weighted random choice on the absolute trait weights",
+        "catalogue": "a task action's behavioural parameters came from the action's own catalogue pole when "
+                     "the robot had that pole, otherwise from a pole drawn by weighted random choice on the "
+                     "absolute trait weights",
+    },
+    "memory_persistence": {
+        "participant": "the robot's Episodic Memory of a participant carried over from one of their sessions "
+                       "to the next",
+        "session": "the robot's Episodic Memory started from the same initial table in every session",
+    },
+}
+
+
+def design_sentence(design: Mapping[str, str]) -> str:
+    """"Robot. …": the design choices that shaped what participants saw; empty when unknown."""
+    clauses = [DESIGN_SENTENCES[key][value] for key, value in design.items()
+               if value in DESIGN_SENTENCES.get(key, {})]
+    return f"Robot. In every session {'; '.join(clauses)}. " if clauses else ""
+
+
 def methods_paragraph(tables: ReportTables, versions: dict[str, str], *,
-                      include_pilot: bool, min_theme_count: int) -> str:
-    """One paragraph describing sample, measures and analysis with the numbers filled in."""
+                      include_pilot: bool, min_theme_count: int, design: Mapping[str, str] | None = None) -> str:
+    """One paragraph describing sample, robot, measures and analysis with the numbers filled in."""
     sample = tables.sample.set_index("condition")
     total = sample.loc[TOTAL]
     per = _per_condition(sample)
@@ -106,6 +130,7 @@ def methods_paragraph(tables: ReportTables, versions: dict[str, str], *,
         f"{count(int(total.sessions), 'session')}; {excl}, leaving "
         f"{count(int(total.analysed_sessions), 'session')} from "
         f"{count(int(total.analysed_participants), 'participant')} for analysis. {pilot} "
+        f"{design_sentence(design or {})}"
         f"Measures. After each session participants rated the robot on the BFI-10 (observer "
         f"form, 5-point Likert scale); a trait score is the mean of its two items after reverse "
         f"keying. {alpha_text}. "

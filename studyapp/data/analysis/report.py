@@ -105,7 +105,7 @@ def _report_text(data: ReportInput, tables: ReportTables, digest: str,
     return _ReportText(
         title=f"PersonaLab report — {data.study}",
         methods=methods_paragraph(tables, versions, include_pilot=data.include_pilot,
-                                  min_theme_count=data.min_theme_count),
+                                  min_theme_count=data.min_theme_count, design=data.design),
         results=results_sentences(tables) + [PAIRED_TEST_NOTE],
         sections=sections_for(tables, paired_note=PAIRED_TEST_NOTE,
                               min_theme_count=data.min_theme_count),

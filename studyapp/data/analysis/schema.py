@@ -116,6 +116,9 @@ class ReportInput:
 
     ``seed`` is the study's seed (shown in the footer; also seeds the plot jitter).
     ``scales`` maps each reported scale to its (item, reverse-keyed) pairs.
+    ``design`` names the study's robot design choices the methods paragraph states
+    (``pole_rule``: weighted|catalogue, ``memory_persistence``: participant|session); empty
+    when unknown (an export folder from before they were recorded).
     """
 
     scores_wide: pd.DataFrame
@@ -128,6 +131,7 @@ class ReportInput:
     scales: Mapping[str, tuple[tuple[str, bool], ...]] = field(
         default_factory=lambda: dict(BFI10_SCALES)
     )
+    design: Mapping[str, str] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         validate_input(self)

@@ -172,7 +172,8 @@ def behaviour_rows(study: Study, options: ExportOptions) -> Iterator[dict[str, A
             "session_index": s.index, "personality": s.personality.label,
             "w_c": s.personality.w_c, "w_e": s.personality.w_e, "w_a": s.personality.w_a,
             "pilot": s.participant.pilot, "status": s.status, "embodiment": start.get("embodiment", ""),
-            "pole_rule": start.get("pole_rule", ""),
+            "pole_rule": start.get("pole_rule", ""), "memory_persistence": start.get("memory_persistence", ""),
+            "memory_from": start.get("memory_from") or "",
             **rounded(behaviour_measures(events)),
         }
 

@@ -51,6 +51,12 @@ def test_placement_measures_of_a_known_path():
     assert m["mean_speed"] == pytest.approx(length / ((len(points) - 1) / 20))
 
 
+def test_behaviour_csv_documents_every_measure():
+    from studyapp.data.export import codebook
+
+    assert tuple(codebook.columns("behaviour.csv")[-len(MEASURES):]) == MEASURES
+
+
 def test_a_session_without_events_or_paths_has_counts_and_no_path_measures():
     assert set(behaviour_measures([])) == set(MEASURES)
     game = build_game(Personality.parse("C=-1,A=-1"), verbal=True, seed=3)

@@ -49,6 +49,7 @@ def test_frames_have_the_schema_and_types(study):
     assert not wide.pilot.any()
     assert data.seed == study.seed and data.study == study.name
     assert list(data.codes.code) == ["slow"] and list(data.codes.opposite) == ["fast"]
+    assert data.design == {"pole_rule": "weighted", "memory_persistence": "participant"}
 
 
 def test_pilots_only_when_asked(study):
@@ -65,6 +66,11 @@ def test_frames_equal_the_export_csvs(study, tmp_path):
                                   _canon(exported.responses_long, RESPONSES_LONG_COLUMNS))
     pd.testing.assert_frame_equal(_canon(data.codes, (*CODES_COLUMNS, "category")),
                                   _canon(exported.codes, (*CODES_COLUMNS, "category")))
+    assert exported.design == {}  # no session was played, so none recorded its design choices
+    behaviour = pd.read_csv(tmp_path / "behaviour.csv")
+    behaviour.loc[0, ["pole_rule", "memory_persistence"]] = ["catalogue", "session"]
+    behaviour.to_csv(tmp_path / "behaviour.csv", index=False)
+    assert read_export(tmp_path).design == {"pole_rule": "catalogue", "memory_persistence": "session"}
 
 
 def test_study_report_writes_the_report_and_audits(study, tmp_path):
@@ -72,6 +78,12 @@ def test_study_report_writes_the_report_and_audits(study, tmp_path):
     for name in ("report.html", "report.pdf", "table2_poles.csv", "figure_boxplots.png"):
         assert (tmp_path / name).stat().st_size > 0, name
     assert (tmp_path / "report.pdf").read_bytes().startswith(b"%PDF")
+    import html
+
+    from studyapp.data.analysis.methods import design_sentence
+
+    stated = design_sentence({"pole_rule": "weighted", "memory_persistence": "participant"}).strip()
+    assert html.escape(stated) in (tmp_path / "report.html").read_text()  # the methods paragraph says it
     table2 = pd.read_csv(tmp_path / "table2_poles.csv")
     assert {"trait", "condition", "u", "p", "p_holm"} <= set(table2.columns)
     entry = AuditEntry.objects.get(action="report")
