@@ -101,6 +101,7 @@
   function describe(kind, p) {
     switch (kind) {
       case "action": return `${p.action} (${p.role}${p.pole ? ", " + p.pole : ""})${p.cell !== null ? " → cell " + p.cell : ""}${p.ok ? "" : " FAILED"}`;
+      case "path": return `${p.action}: end-effector path, ${p.points.length} points at ${p.hz} Hz`;
       case "plan": return `[${p.engine}, ${p.solve_ms} ms, ${p.reason}] ${p.steps.join(" → ")}`;
       case "perception": return `${p.emotion}, ${p.attention} (${p.source})`;
       case "human_move": return `cell ${p.cell} ${p.valid ? "ok" : "wrong: " + p.reason}`;
@@ -108,7 +109,7 @@
       case "speech": return `speaks (vol ${p.volume}, rate ${p.rate})`;
       case "memory": return `${p.action}: expected ${p.expected}, saw ${p.observed}, reward ${p.reward}`;
       case "status": return `${p.status}${p.reason ? " — " + p.reason : ""} (by ${p.by})`;
-      case "start": return `attempt ${p.attempt}, seed ${p.seed}, ${p.personality}, ${p.condition}${p.resumed ? ", resumed" : ""}`;
+      case "start": return `attempt ${p.attempt}, seed ${p.seed}, ${p.personality}, ${p.condition}${p.resumed ? ", resumed" : ""}, pole rule ${p.pole_rule}, memory ${p.memory_from ? "from session " + p.memory_from : "initial"}`;
       case "turn": return `${p.turn}'s turn, board ${p.board}`;
       case "sound": return `turn chime (volume ${p.volume})`;
       case "correction": return `fixes ${p.colour} block ${p.source_cell} → ${p.target_cell}: ${p.reason}`;
