@@ -31,13 +31,31 @@ def write_csv(path: Path, columns: list[str], rows: Iterable[Mapping[str, Any]])
     return n
 
 
-def write_sav(path: Path, scores_csv: Path) -> None:
-    """scores_wide as SPSS with variable labels (from the codebook) and value labels."""
+def _with_behaviour(frame: pd.DataFrame, behaviour_csv: Path | None) -> tuple[pd.DataFrame, list[codebook.Column]]:
+    """scores_wide plus each session's behaviour measures (the manipulation check beside the ratings)."""
+    keys = ["participant", "session_index"]
+    extra = [c for c in codebook.FILES["behaviour.csv"] if c.name not in codebook.columns("scores_wide.csv")]
+    if behaviour_csv is None or not behaviour_csv.exists():
+        return frame, []
+    behaviour = pd.read_csv(behaviour_csv, dtype={"participant": str, "style_tags": str, "embodiment": str,
+                                                  "pole_rule": str, "memory_persistence": str},
+                            keep_default_na=False)
+    merged = frame.merge(behaviour[keys + [c.name for c in extra]], on=keys, how="left")
+    for c in extra:
+        if c.type == "string":
+            merged[c.name] = merged[c.name].fillna("").astype(str)
+    return merged, extra
+
+
+def write_sav(path: Path, scores_csv: Path, behaviour_csv: Path | None = None) -> None:
+    """scores_wide (with the sessions' behaviour measures when given) as SPSS, with variable labels
+    (from the codebook) and value labels."""
     import pyreadstat
 
-    cols = codebook.FILES["scores_wide.csv"]
     frame = pd.read_csv(scores_csv, dtype={"participant": str, "open_text": str, "exclusion_reason": str,
                                            "personality": str, "condition": str}, keep_default_na=False)
+    frame, extra = _with_behaviour(frame, behaviour_csv)
+    cols = [*codebook.FILES["scores_wide.csv"], *extra]
     for name in ("pilot", "excluded", "speed_flag", "attention_ok"):
         frame[name] = frame[name].map({"True": 1, "False": 0, True: 1, False: 0, "": None}).astype("Float64")
     numeric = [c.name for c in cols if c.type in ("float", "integer")]
@@ -69,7 +87,7 @@ def export_study(*, study: Study, out_dir: Path, options: ExportOptions, progres
                                        codebook.codebook_rows())
     if progress:
         progress((steps - 1) / steps, "writing data.sav")
-    write_sav(out_dir / "data.sav", out_dir / "scores_wide.csv")
+    write_sav(out_dir / "data.sav", out_dir / "scores_wide.csv", out_dir / "behaviour.csv")
     if progress:
         progress(1.0, "done")
     return counts

@@ -104,6 +104,9 @@ def test_spss_file_has_labels_and_matches_csv(collected, tmp_path):
     assert "Extraversion" in meta.column_names_to_labels["extraversion"]
     assert meta.variable_value_labels["excluded"] == {0.0: "no", 1.0: "yes"}
     assert set(meta.variable_value_labels["condition_code"].values()) == {"not_speaking", "speaking"}
+    # the manipulation check beside the ratings (empty here: these sessions were never played)
+    assert {"peak_speed", "straightness", "n_wrong_placements", "style_tags"} <= set(frame.columns)
+    assert "end-effector speed" in meta.column_names_to_labels["peak_speed"]
 
 
 def test_export_is_audited_and_unknown_study_fails(collected, tmp_path):
@@ -116,3 +119,22 @@ def test_export_is_audited_and_unknown_study_fails(collected, tmp_path):
     assert len(entry.data_hash) == 64 and entry.details["rows"]["scores_wide.csv"] == 11
     with pytest.raises(CommandError, match="no study"):
         call_command("export_study", "nope", "--out", str(tmp_path))
+
+
+def test_spss_file_carries_each_sessions_behaviour_beside_its_ratings(tmp_path):
+    from studyapp.data.export.writers import write_sav
+
+    key = {"participant": "P001", "condition": "speaking", "session_index": 1, "personality": "HE+LA",
+           "w_c": 0.0, "w_e": 1.0, "w_a": -1.0, "pilot": False}
+    scores = {c: "" for c in codebook.columns("scores_wide.csv")} | key | {
+        "excluded": False, "speed_flag": False, "attention_ok": True, "extraversion": 4.5}
+    behaviour = {c: "" for c in codebook.columns("behaviour.csv")} | key | {
+        "status": "completed", "embodiment": "pybullet", "pole_rule": "weighted", "n_actions": 12,
+        "peak_speed": 0.31, "straightness": 1.19, "style_tags": "Rude:2"}
+    pd.DataFrame([scores]).to_csv(tmp_path / "scores_wide.csv", index=False)
+    pd.DataFrame([behaviour]).to_csv(tmp_path / "behaviour.csv", index=False)
+    write_sav(tmp_path / "data.sav", tmp_path / "scores_wide.csv", tmp_path / "behaviour.csv")
+    frame, _ = pyreadstat.read_sav(str(tmp_path / "data.sav"))
+    row = frame.iloc[0]
+    assert row.extraversion == 4.5 and row.peak_speed == pytest.approx(0.31) and row.n_actions == 12
+    assert row.style_tags == "Rude:2" and row.pole_rule == "weighted"
