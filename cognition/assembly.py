@@ -12,9 +12,10 @@ from dataclasses import dataclass
 from typing import Any
 
 from cognition.clock import Clock
-from cognition.dispatcher import Dispatcher, DispatcherConfig
+from cognition.dispatcher import Dispatcher, DispatcherConfig, PoleRule
 from cognition.embodiment import Embodiment, HumanPlayer
 from cognition.events import Emit
+from cognition.memory.episodic import EpisodicMemory
 from cognition.parameters import ParameterGenerator
 from cognition.perception.user_state import UserPerception
 from cognition.personality import Personality
@@ -39,14 +40,22 @@ class DispatcherEdges:
 
 
 def build_dispatcher(personality: Personality, *, verbal: bool, seed: int, engine: str | PlannerEngine,
-                     edges: DispatcherEdges, snapshot: Mapping[str, Any] | None = None) -> Dispatcher:
-    """A new Dispatcher seeded from ``seed``, or the one ``snapshot`` stored (it carries its own rng)."""
+                     edges: DispatcherEdges, snapshot: Mapping[str, Any] | None = None,
+                     pole_rule: PoleRule = "weighted", episodic: Mapping[str, Any] | None = None) -> Dispatcher:
+    """A new Dispatcher seeded from ``seed``, or the one ``snapshot`` stored (it carries its own rng).
+
+    ``pole_rule`` is the study's choice of which pole drives each action (`DispatcherConfig`);
+    ``episodic`` a stored Episodic Memory (`EpisodicMemory.to_dict`) a new game starts from, e.g.
+    the one the participant's previous session ended with (None: the packaged initial table).
+    """
     prospection = Prospection(personality, verbal=verbal, engine=engine, rng=stream(seed, "prospection"))
     parts: dict[str, Any] = dict(
         embodiment=edges.embodiment, human=edges.human, perception=edges.perception, prospection=prospection,
         generator=edges.generator, sentences=edges.sentences, clock=edges.clock, emit=edges.emit,
-        config=DispatcherConfig(language=edges.language), on_plan=edges.on_plan,
+        config=DispatcherConfig(language=edges.language, pole_rule=pole_rule), on_plan=edges.on_plan,
     )
     if snapshot:
         return Dispatcher.resume(snapshot, **parts)
-    return Dispatcher(personality=personality, verbal=verbal, rng=stream(seed, "dispatcher"), **parts)
+    memory = EpisodicMemory.from_dict(episodic, verbal=verbal) if episodic is not None else None
+    return Dispatcher(personality=personality, verbal=verbal, rng=stream(seed, "dispatcher"), episodic=memory,
+                      **parts)

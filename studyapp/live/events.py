@@ -11,6 +11,9 @@ Cognition kinds
     action      a robot action: action, pole, verbal, role (task|complementary|motivational),
                 params (behavioural parameters), comfort (after), expected_comfort (plan's
                 prediction), cell, placed_cell, ok, duration_s, detail
+    path        the end effector's path of the action just before it (arm embodiments only):
+                action, hz, points ([x, y, z] in metres at k/hz s after the action began),
+                marks ({"grasp"|"release": [index of the first point at or after it, x, y, z]})
     human_move  the participant's move: cell, valid, board, reason
     perception  user emotion/attention with its source (camera|wizard|bot|sim|default), board,
                 comfort after the asynchronous effect, misaligned
@@ -22,7 +25,10 @@ Cognition kinds
     end         the game is over: board, valid, robot_started, n_actions, n_plans, stats
 Session kinds
     start       an attempt begins: personality (text and weights), condition, verbal, seed,
-                attempt, language, threshold, initial comfort, resumed
+                attempt, language, threshold, initial comfort, resumed, embodiment,
+                generator?, pole_rule (which pole drives each action: weighted|catalogue),
+                memory_persistence (participant|session), memory_from (the index of the
+                session whose final Episodic Memory this game starts from, or None)
     speech      what the browser speaks: text, lang (BCP-47), volume, rate, pitch
     sound       the Not-Speaking turn chime: notes_hz, note_s, gap_s, volume
     turn        whose turn it is now: turn (robot|human), board
@@ -75,6 +81,7 @@ SCHEMA: Mapping[str, Mapping[str, Field]] = {
         "cell": _f(INT, NONE), "placed_cell": _f(INT, NONE), "ok": _f(BOOL),
         "duration_s": _f(NUM), "detail": _f(STR),
     },
+    "path": {"action": _f(STR), "hz": _f(NUM), "points": _f(LIST), "marks": _f(DICT)},
     "human_move": {"cell": _f(INT), "valid": _f(BOOL), "board": _f(STR), "reason": _f(STR)},
     "perception": {
         "emotion": _f(STR), "attention": _f(STR), "source": _f(STR), "board": _f(STR),
@@ -97,7 +104,8 @@ SCHEMA: Mapping[str, Mapping[str, Field]] = {
         "personality": _f(STR), "weights": _f(DICT), "condition": _f(STR), "verbal": _f(BOOL),
         "seed": _f(INT), "attempt": _f(INT), "language": _f(STR), "threshold": _f(NUM),
         "comfort": _f(DICT), "resumed": _f(BOOL), "embodiment": _f(STR),
-        "generator": _f(STR, required=False),
+        "generator": _f(STR, required=False), "pole_rule": _f(STR),
+        "memory_persistence": _f(STR), "memory_from": _f(INT, NONE),
     },
     "speech": {"text": _f(STR), "lang": _f(STR), "volume": _f(NUM), "rate": _f(NUM),
                "pitch": _f(NUM), "action": _f(STR, NONE, required=False)},

@@ -63,6 +63,8 @@ def study_create(request: HttpRequest) -> HttpResponse:
                 created_by=request.user,
                 instruments=data["instruments"],
                 webcam=data["webcam"],
+                pole_rule=data["pole_rule"],
+                memory_persistence=data["memory_persistence"],
             )
         except StudyError as exc:
             form.add_error(None, exc.message)

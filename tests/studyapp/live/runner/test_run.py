@@ -4,7 +4,6 @@ it keeps, and a resume from the last consistent board after an interruption."""
 from __future__ import annotations
 
 import threading
-import time
 
 import pytest
 
@@ -21,25 +20,6 @@ pytestmark = pytest.mark.django_db(transaction=True)
 CONFIG = LiveConfig(embodiment="text", viewer=False, heartbeat_s=3600, stale_after_s=5, poll_s=0.02)
 
 
-def _bot(session_id: int, stop: threading.Event, moves: list[int]) -> threading.Thread:
-    from cognition.game import GamePlayer, parse_board
-
-    def run() -> None:
-        while not stop.is_set():
-            state = live_state.get_state(session_id)
-            if state.get("turn") == "human":
-                cells = parse_board(state["board"])
-                legal = GamePlayer(cells).legal_cells("B") or [i for i, c in enumerate(cells) if c is None]
-                live_state.push_move(session_id, legal[0])
-                moves.append(legal[0])
-                time.sleep(0.1)
-            time.sleep(0.01)
-
-    thread = threading.Thread(target=run, daemon=True)
-    thread.start()
-    return thread
-
-
 def _start(participant) -> Session:
     from studyapp.journey.sessions import session_start
 
@@ -47,10 +27,10 @@ def _start(participant) -> Session:
     return session_start(session=session)
 
 
-def test_a_whole_game_is_stored_event_for_event(redis, participant, sent):
+def test_a_whole_game_is_stored_event_for_event(redis, participant, sent, clicking_bot):
     session = _start(participant)
     stop, moves = threading.Event(), []
-    _bot(session.pk, stop, moves)
+    clicking_bot(session.pk, stop, moves)
     try:
         outcome = run_live_session(session.pk, config=CONFIG, worker="w-test")
     finally:
@@ -64,12 +44,13 @@ def test_a_whole_game_is_stored_event_for_event(redis, participant, sent):
         event_schema.validate(row.kind, row.payload)
     kinds = [r.kind for r in rows]
     assert kinds[0] == "start" and kinds[-2:] == ["end", "status"]
+    assert rows[0].payload["pole_rule"] == "weighted"  # a new study's default: the paper's rule
     assert sum(1 for r in rows if r.kind == "human_move") == len(moves)
     assert len(sent) >= len(rows)  # every stored event was sent (plus board notices)
     assert run_live_session(session.pk, config=CONFIG, worker="w-again").result == "skipped"  # idempotent
 
 
-def test_resume_continues_from_the_last_board(redis, participant, sent, monkeypatch):
+def test_resume_continues_from_the_last_board(redis, participant, sent, monkeypatch, clicking_bot):
     session = _start(participant)
     stop, moves = threading.Event(), []
     real_pop = live_state.pop_move
@@ -83,7 +64,7 @@ def test_resume_continues_from_the_last_board(redis, participant, sent, monkeypa
     from studyapp import tasks
 
     monkeypatch.setattr(tasks.run_session, "delay_on_commit", lambda sid: None)  # this test runs it itself
-    _bot(session.pk, stop, moves)
+    clicking_bot(session.pk, stop, moves)
     try:
         first = run_live_session(session.pk, config=CONFIG, worker="w1")
         assert first.result == "aborted" and "interrupted" in first.detail
@@ -105,3 +86,58 @@ def test_resume_continues_from_the_last_board(redis, participant, sent, monkeypa
         assert all(placed[i] != "." for i, c in enumerate(board_before) if c is not None)
     end = SessionEvent.objects.get(session=session, kind="end")
     assert end.payload["valid"] is True
+
+
+def test_the_study_pole_rule_drives_the_live_game(redis, participant, sent, clicking_bot):
+    """A study that keeps the catalogue rule: each action the robot has the pole of shows that pole."""
+    from cognition.actions import get_action
+    from cognition.personality import Personality
+
+    study = participant.study
+    study.pole_rule = "catalogue"
+    study.save(update_fields=["pole_rule"])
+    session = _start(participant)
+    stop, moves = threading.Event(), []
+    clicking_bot(session.pk, stop, moves)
+    try:
+        assert run_live_session(session.pk, config=CONFIG, worker="w-test").result == "completed"
+    finally:
+        stop.set()
+    rows = list(SessionEvent.objects.filter(session=session).order_by("seq"))
+    assert rows[0].kind == "start" and rows[0].payload["pole_rule"] == "catalogue"
+    poles = Personality.parse(session.personality.as_text).poles()
+    owned = [r.payload for r in rows if r.kind == "action" and get_action(r.payload["action"]).pole in poles]
+    assert owned and all(a["pole"] == get_action(a["action"]).pole for a in owned)
+
+
+@pytest.mark.parametrize("persistence", ["participant", "session"])
+def test_the_next_session_starts_from_the_memory_the_last_one_ended_with(redis, sent, clicking_bot, persistence):
+    """Memory carried over (the paper's: tailored to the user) or fresh, as the study says, and recorded."""
+    from django.utils import timezone
+
+    from studyapp.design import services
+    from studyapp.journey.sessions import session_start
+    from studyapp.live.selectors import carried_memory
+    from studyapp.models import Study
+
+    study = services.study_create(name="Two", slug="two", seed=3, status=Study.Status.OPEN, sessions_per_participant=2,
+                                  participants_per_condition=1, memory_persistence=persistence)
+    participant = services.participant_enroll(study=study)
+    participant.consent_at = participant.demographics_at = timezone.now()
+    participant.save()
+    first, second = participant.sessions.order_by("index")
+    session_start(session=first)
+    stop = threading.Event()
+    clicking_bot(first.pk, stop, [])
+    try:
+        assert run_live_session(first.pk, config=CONFIG, worker="w-test").result == "completed"
+    finally:
+        stop.set()
+    first.refresh_from_db()
+    ended = first.memory["episodic_end"]
+    assert ended["condition"] == ("speaking" if participant.condition.verbal else "not_speaking")
+    start = SessionEvent.objects.get(session=first, kind="start").payload
+    assert start["memory_persistence"] == persistence and start["memory_from"] is None  # a first session
+    second = Session.objects.select_related("participant__study").get(pk=second.pk)
+    expected = (ended, 1) if persistence == "participant" else (None, None)
+    assert carried_memory(session=second) == expected
