@@ -11,6 +11,7 @@ from django.http import HttpRequest, HttpResponse
 from django.shortcuts import redirect, render
 from django.urls import reverse
 from django.utils import translation
+from django.utils.translation import gettext_lazy
 from django.views.decorators.http import require_http_methods
 
 from questionnaires.forms import ConsentForm
@@ -28,6 +29,9 @@ from studyapp.journey.public_link import (
 from studyapp.models import Participant, Study
 
 COOKIE_SALT = "personalab.join"
+MIN_WIDTH, MIN_HEIGHT = 900, 560  # the board and the 3D view side by side
+CHOOSE_CONSENT = gettext_lazy("Please choose whether you agree to take part.")
+DEVICE_CHECK_FIRST = gettext_lazy("Please finish the device check above before giving your consent.")
 COOKIE_MAX_AGE_S = 90 * 24 * 3600
 
 
@@ -81,16 +85,25 @@ def join(request: HttpRequest, code: str) -> HttpResponse:
         return _ending(request, study, EndingKind.FULL)
     if request.method == "POST":
         return _decide(request, study, arrival)
-    return render(request, "studyapp/participant/join.html", {"study": study, "query": request.GET.urlencode()})
+    return _join_page(request, study)
+
+
+def _join_page(request: HttpRequest, study: Study, error: str = "", status: int = 200) -> HttpResponse:
+    """Welcome, device check (sound when the robot may speak, camera when the study uses it), consent."""
+    return render(request, "studyapp/participant/join.html", {
+        "study": study, "query": request.GET.urlencode(), "error": error, "min_width": MIN_WIDTH,
+        "min_height": MIN_HEIGHT, "needs_audio": study.conditions.filter(verbal=True).exists(),
+    }, status=status)
 
 
 def _decide(request: HttpRequest, study: Study, arrival: Arrival) -> HttpResponse:
     form = ConsentForm(request.POST)
     if not form.is_valid():
-        return render(request, "studyapp/participant/join.html",
-                      {"study": study, "query": request.GET.urlencode(), "form": form}, status=400)
+        return _join_page(request, study, str(CHOOSE_CONSENT), status=400)
     if form.cleaned_data["decision"] != "agree":
         return _ending(request, study, EndingKind.DECLINED)
+    if request.POST.get("device_check") != "passed":
+        return _join_page(request, study, str(DEVICE_CHECK_FIRST), status=400)
     try:
         participant = participant_join(study=study, arrival=arrival)
     except StudyClosedError:

@@ -31,7 +31,7 @@ def test_arrival_shows_consent_and_takes_no_slot(client, study):
 
 
 def test_consent_takes_the_next_row_and_continues_on_the_secret_link(client, study):
-    response = client.post(_url(study), {"decision": "agree"})
+    response = client.post(_url(study), {"decision": "agree", "device_check": "passed"})
     participant = Participant.objects.get()
     assert response.status_code == 302 and response["Location"] == f"/p/{participant.token}/"
     assert participant.consent_at is not None and participant.schedule_row is not None
@@ -47,7 +47,7 @@ def test_declining_keeps_nothing(client, study):
 
 
 def test_a_tampered_cookie_is_a_new_visitor(client, study):
-    client.post(_url(study), {"decision": "agree"})
+    client.post(_url(study), {"decision": "agree", "device_check": "passed"})
     client.cookies[f"pl_join_{study.pk}"] = "forged:value"
     page = client.get(_url(study))
     assert page.status_code == 200 and "I agree to take part" in page.content.decode()
@@ -58,7 +58,7 @@ def test_unknown_code_is_not_active_and_writes_nothing(client, study, code):
     page = client.get(f"/join/{code}/") if code else client.get("/join/%20/")
     assert page.status_code == 404 and LINK_NOT_ACTIVE in page.content.decode()
     before = AuditEntry.objects.count()
-    client.post(f"/join/{code or 'x'}/", {"decision": "agree"})
+    client.post(f"/join/{code or 'x'}/", {"decision": "agree", "device_check": "passed"})
     assert not Participant.objects.exists() and AuditEntry.objects.count() == before
 
 
@@ -78,21 +78,21 @@ def test_prolific_id_is_required_stored_and_returns_to_its_participant(client, s
     assert missing.status_code == 400
     assert PANEL_ID_MISSING.format(panel="Prolific") in missing.content.decode().replace("&#x27;", "'")
     query = {"PROLIFIC_PID": "5f1a2b", "STUDY_ID": "s1", "SESSION_ID": "x9"}
-    client.post(_url(study, **query), {"decision": "agree"})
+    client.post(_url(study, **query), {"decision": "agree", "device_check": "passed"})
     participant = Participant.objects.get()
     assert participant.panel_id == "5f1a2b" and participant.panel_extra == {"STUDY_ID": "s1", "SESSION_ID": "x9"}
     other_browser = client.__class__()
     back = other_browser.get(_url(study, **query))
     assert back["Location"] == f"/p/{participant.token}/"
-    other_browser.post(_url(study, **query), {"decision": "agree"})
+    other_browser.post(_url(study, **query), {"decision": "agree", "device_check": "passed"})
     assert Participant.objects.count() == 1
 
 
 def test_a_full_or_closed_study_shows_the_full_ending(client, study):
     for _ in range(4):  # 2 per condition
-        client.__class__().post(_url(study), {"decision": "agree"})
+        client.__class__().post(_url(study), {"decision": "agree", "device_check": "passed"})
     assert Participant.objects.count() == 4
-    page = client.__class__().post(_url(study), {"decision": "agree"})
+    page = client.__class__().post(_url(study), {"decision": "agree", "device_check": "passed"})
     assert 'data-ending="full"' in page.content.decode() and Participant.objects.count() == 4
     Study.objects.filter(pk=study.pk).update(status=Study.Status.CLOSED)
     assert 'data-ending="full"' in client.__class__().get(_url(study)).content.decode()
@@ -140,3 +140,23 @@ def test_study_page_shows_the_link_with_a_qr_code_and_only_researchers_change_it
     s.refresh_from_db()
     assert s.join_code != old and f"/join/{old}/" not in client.get(detail).content.decode()
     assert AuditEntry.objects.filter(action="join_link", study=s).count() == 2
+
+
+def test_consent_waits_for_the_device_check(client, study):
+    page = client.get(_url(study)).content.decode()
+    assert "data-device-check" in page and 'data-audio="1"' in page  # the paper's design has a speaking condition
+    refused = client.post(_url(study), {"decision": "agree"})
+    assert refused.status_code == 400 and "finish the device check" in refused.content.decode()
+    assert not Participant.objects.exists()
+    ending = client.get(reverse("join_ending", args=[study.join_code, "screened_out"]))
+    assert 'data-ending="screened_out"' in ending.content.decode()
+
+
+def test_an_italian_study_checks_the_device_in_italian(client, db):
+    s = services.study_create(name="Studio", slug="studio", seed=2, status=Study.Status.OPEN, language="it",
+                              sessions_per_participant=1, participants_per_condition=2)
+    s = study_join_link_set(study=s, enabled=True, actor="tester")
+    page = client.get(_url(s)).content.decode()
+    assert "Controllo del dispositivo" in page and "Il tuo browser non può mostrare grafica 3D" in page
+    refused = client.post(_url(s), {"decision": "agree"}).content.decode()
+    assert "Completa il controllo del dispositivo" in refused
