@@ -24,10 +24,13 @@ class StudyappConfig(AppConfig):
 
     def ready(self) -> None:
         """Roles are data the app relies on (a flush must not lose them); questionnaires need our session rules;
-        the tasks are registered by name, so services find them through ``infra.queue`` in every process."""
+        the tasks are registered by name, so services find them through ``infra.queue`` in every process; logins
+        are audited."""
         from questionnaires import host
         from studyapp import tasks  # noqa: F401 - registers the Celery tasks
+        from studyapp.audit import logins
         from studyapp.journey.questionnaire_host import StudyQuestionnaireHost
 
         post_migrate.connect(ensure_roles, sender=self, dispatch_uid="studyapp.ensure_roles")
         host.register(StudyQuestionnaireHost())
+        logins.connect()

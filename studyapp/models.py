@@ -7,6 +7,7 @@ import secrets
 from django.conf import settings
 from django.core.validators import MaxValueValidator, MinValueValidator
 from django.db import models
+from django.utils import timezone
 
 from questionnaires.models import Language as InstrumentLanguage
 
@@ -220,22 +221,45 @@ class SessionEvent(models.Model):
 
 
 class AuditEntry(models.Model):
-    """Append-only record of who did what to the data, with a hash of what it touched."""
+    """Append-only record of who did what to the data, hash-chained to the entry before it.
 
-    at = models.DateTimeField(auto_now_add=True)
+    The log outlives what it names: deleting a study or a user never touches its entries (no
+    database constraint, nothing cascades), and triggers refuse UPDATE and DELETE on this table.
+    """
+
+    at = models.DateTimeField(default=timezone.now, editable=False)  # set before hashing, not at save
     actor = models.ForeignKey(
-        settings.AUTH_USER_MODEL, null=True, blank=True, on_delete=models.SET_NULL, related_name="+"
+        settings.AUTH_USER_MODEL, null=True, blank=True, on_delete=models.DO_NOTHING, db_constraint=False,
+        related_name="+",
     )
     actor_label = models.CharField(max_length=150, blank=True, default="")
-    study = models.ForeignKey(Study, null=True, blank=True, on_delete=models.SET_NULL, related_name="audit")
+    study = models.ForeignKey(Study, null=True, blank=True, on_delete=models.DO_NOTHING, db_constraint=False,
+                              related_name="audit")
     action = models.CharField(max_length=60)
     target = models.CharField(max_length=200, blank=True, default="")
     data_hash = models.CharField(max_length=64, blank=True, default="")
     details = models.JSONField(default=dict, blank=True)
+    chain = models.CharField(max_length=40)
+    seq = models.PositiveBigIntegerField()
+    prev_hash = models.CharField(max_length=64)
+    entry_hash = models.CharField(max_length=64)
 
     class Meta:
         ordering = ["-at", "-id"]
         verbose_name_plural = "audit entries"
+        constraints = [models.UniqueConstraint(fields=["chain", "seq"], name="audit_chain_seq_unique")]
+
+
+class AuditChain(models.Model):
+    """The head of one audit chain: its length and last hash, the row appends lock.
+
+    Locking it serialises appends to the chain (no fork), and it tells ``audit_verify`` that
+    entries were deleted from the end or appended outside ``audit_record``.
+    """
+
+    key = models.CharField(max_length=40, unique=True)
+    length = models.PositiveBigIntegerField(default=0)
+    head_hash = models.CharField(max_length=64)
 
 
 class CodebookEntry(models.Model):

@@ -91,3 +91,22 @@ def eager(settings, tmp_path):
     with override_settings(CELERY_TASK_ALWAYS_EAGER=True):
         yield
     app.conf.update(old)
+
+
+@pytest.fixture
+def pg_database() -> Iterator[str]:
+    """A fresh, empty database on the PostgreSQL at 127.0.0.1:5432 (dropped afterwards), as a DATABASE_URL."""
+    import uuid
+
+    psycopg = pytest.importorskip("psycopg")
+    name = f"personalab_test_{uuid.uuid4().hex[:8]}"
+    try:
+        admin = psycopg.connect("postgresql://postgres@127.0.0.1:5432/postgres", autocommit=True, connect_timeout=5)
+    except psycopg.OperationalError as exc:
+        pytest.fail(f"PostgreSQL at 127.0.0.1:5432 is required for the scale-out tests: {exc}")
+    admin.execute(f'CREATE DATABASE "{name}"')
+    try:
+        yield f"postgres://postgres@127.0.0.1:5432/{name}"
+    finally:
+        admin.execute(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)')
+        admin.close()

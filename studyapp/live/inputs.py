@@ -9,7 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from studyapp.audit.services import actor_label
+from studyapp.audit.services import actor_label, audit_record
 from studyapp.errors import StudyError
 from studyapp.live import state as live_state
 from studyapp.live.lifecycle import NOT_ACTIVE, PAUSED_BY_TIMEOUT, RUNNING_STATUSES
@@ -79,6 +79,9 @@ def wizard_override(*, session_id: int, emotion: str | None, attention: str | No
         raise StudyError(NOT_ACTIVE.format(session=session.index, status=session.status))
     live_state.push_control(session_id, {"op": "wizard", "emotion": emotion, "attention": attention,
                                          "by": actor_label(actor)})
+    audit_record(actor=actor, study=session.participant.study, action="wizard_override",
+                 target=f"{session.participant.code}/{session.index}",
+                 details={"emotion": emotion, "attention": attention})
 
 
 def bot_state(*, session_id: int, emotion: str, attention: str) -> None:

@@ -118,6 +118,8 @@ def session_pause(*, session_id: int, reason: str, by: Any = "system") -> Sessio
     session.save(update_fields=["status", "paused_at", "status_reason"])
     status_event(session, Session.Status.PAUSED, reason, actor_label(by))
     _control_after_commit(session.pk, {"op": "pause", "reason": reason}, paused=reason)
+    audit_record(actor=by, study=session.participant.study, action="session_pause",
+                 target=f"{session.participant.code}/{session.index}", details={"reason": reason})
     return session
 
 
@@ -135,6 +137,8 @@ def session_unpause(*, session_id: int, reason: str = "resumed", by: Any = "syst
     session.save(update_fields=["status", "paused_at", "status_reason"])
     status_event(session, Session.Status.RUNNING, reason, actor_label(by))
     _control_after_commit(session.pk, {"op": "resume"}, paused="")
+    audit_record(actor=by, study=session.participant.study, action="session_unpause",
+                 target=f"{session.participant.code}/{session.index}", details={"reason": reason})
     return session
 
 

@@ -11,6 +11,7 @@ from django.urls import reverse
 from django.views.decorators.http import require_GET, require_POST
 
 from studyapp import roles
+from studyapp.audit.services import audit_record
 from studyapp.data import jobs
 from studyapp.data.forms import ExportJobForm, PilotJobForm, ReportJobForm
 from studyapp.models import Study
@@ -120,10 +121,13 @@ def job_status(request: HttpRequest, slug: str, job_id: UUID) -> JsonResponse:
 def job_file(request: HttpRequest, slug: str, job_id: UUID, name: str) -> FileResponse:
     """A finished job's file, streamed; ``?inline=1`` shows the report in the browser."""
     study = study_or_404(slug)
-    path = jobs.job_file(status=_job(study, job_id), name=name)
+    status = _job(study, job_id)
+    path = jobs.job_file(status=status, name=name)
     if path is None:
         raise Http404("No such file.")
     inline = request.GET.get("inline") == "1" and path.suffix in INLINE_TYPES
+    audit_record(actor=request.user, action="download", study=study, target=f"{status.kind}/{status.id}/{name}",
+                 details={"job": status.id, "file": name, "inline": inline})
     response = FileResponse(path.open("rb"), as_attachment=not inline,
                             filename=path.name if inline else f"{study.slug}-{path.name}",
                             content_type=INLINE_TYPES.get(path.suffix) if inline else None)

@@ -190,3 +190,15 @@ def test_every_data_action_lands_in_the_audit_log(study, researcher, client, eag
     for e in AuditEntry.objects.filter(study=study, action__in=["response_exclude", "code_assign", "export",
                                                                 "report"]):
         assert e.actor == researcher and len(e.data_hash) == 64
+
+
+def test_every_download_and_inline_view_is_audited(study, researcher, client, eager):
+    client.force_login(researcher)
+    job = client.post(_urls("paper")["report"], **FETCH).json()
+    pdf = next(f["url"] for f in job["files"] if f["name"] == "report.pdf")
+    client.get(pdf)
+    client.get(job["view_url"])
+    downloads = list(AuditEntry.objects.filter(action="download").order_by("seq"))
+    assert [(d.actor, d.details["file"], d.details["inline"]) for d in downloads] == [
+        (researcher, "report.pdf", False), (researcher, "report.html", True)]
+    assert downloads[0].target == f"report/{job['id']}/report.pdf" and downloads[0].study == study

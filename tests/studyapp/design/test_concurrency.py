@@ -6,16 +6,12 @@ import json
 import os
 import subprocess
 import sys
-import uuid
 from collections import Counter
 from pathlib import Path
-
-import pytest
 
 ROOT = Path(__file__).resolve().parents[3]
 SCRIPT = Path(__file__).with_name("enroll_race.py")
 N = 12
-PG_ADMIN = "postgresql://postgres@127.0.0.1:5432/postgres"
 
 
 def _race(env_extra: dict[str, str], tmp_path: Path) -> list[dict[str, str]]:
@@ -33,22 +29,6 @@ def _assert_distinct_balanced(results: list[dict[str, str]]) -> None:
     assert len(rows) == N and len(set(rows)) == N
     assert len({r["code"] for r in results}) == N
     assert Counter(r["condition"] for r in results) == {"not_speaking": N // 2, "speaking": N // 2}
-
-
-@pytest.fixture
-def pg_database():
-    psycopg = pytest.importorskip("psycopg")
-    name = f"personalab_race_{uuid.uuid4().hex[:8]}"
-    try:
-        admin = psycopg.connect(PG_ADMIN, autocommit=True, connect_timeout=5)
-    except psycopg.OperationalError as exc:
-        pytest.fail(f"PostgreSQL at 127.0.0.1:5432 is required for the scale-out test: {exc}")
-    admin.execute(f'CREATE DATABASE "{name}"')
-    try:
-        yield f"postgres://postgres@127.0.0.1:5432/{name}"
-    finally:
-        admin.execute(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)')
-        admin.close()
 
 
 def test_concurrent_enrollment_postgresql(pg_database, tmp_path):
