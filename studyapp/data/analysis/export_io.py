@@ -10,6 +10,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from studyapp.data.analysis.csv_cells import neutralise_frame, restore_frame
 from studyapp.data.analysis.schema import ReportInput
 
 SCORES_FILE = "scores_wide.csv"
@@ -29,7 +30,7 @@ def _read(path: Path) -> pd.DataFrame:
     frame = pd.read_csv(path, dtype=dtypes, keep_default_na=False, na_values=[""])
     for col in dtypes:
         frame[col] = frame[col].astype(object).where(frame[col].notna(), "")
-    return frame
+    return restore_frame(frame)  # the text as stored, not as neutralised for spreadsheets
 
 
 def read_export(directory: Path, *, study: str = "study", seed: int = 0,
@@ -56,6 +57,6 @@ def write_input(data: ReportInput, directory: Path) -> list[Path]:
     for name, frame in ((SCORES_FILE, data.scores_wide), (RESPONSES_FILE, data.responses_long),
                         (CODES_FILE, data.codes)):
         if frame is not None:
-            frame.to_csv(directory / name, index=False, lineterminator="\n")
+            neutralise_frame(frame).to_csv(directory / name, index=False, lineterminator="\n")
             out.append(directory / name)
     return out

@@ -16,6 +16,7 @@ from matplotlib.figure import Figure
 
 from studyapp.data.analysis.columns import COLUMN_DOCS
 from studyapp.data.analysis.compute import ReportTables, compute_tables
+from studyapp.data.analysis.csv_cells import neutralise_frame
 from studyapp.data.analysis.figures import boxplot_figure, png_bytes
 from studyapp.data.analysis.methods import methods_paragraph, results_sentences
 from studyapp.data.analysis.provenance import data_hash, software_versions
@@ -90,11 +91,12 @@ class _ReportText:
 
 
 def _write_csvs(tables: ReportTables, out_dir: Path) -> list[Path]:
-    """Every table as ``<stem>.csv`` with LF line ends, so the files hash the same on any OS."""
+    """Every table as ``<stem>.csv`` with LF line ends, so the files hash the same on any OS (text cells
+    neutralised for spreadsheets, ``csv_cells``)."""
     files: list[Path] = []
     for stem, frame in tables.named():
         path = out_dir / f"{stem}.csv"
-        frame.to_csv(path, index=False, lineterminator="\n")
+        neutralise_frame(frame).to_csv(path, index=False, lineterminator="\n")
         files.append(path)
     return files
 

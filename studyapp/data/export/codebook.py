@@ -5,6 +5,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 
+from studyapp.data.analysis.csv_cells import CODEBOOK_NOTE
+
 
 @dataclass(frozen=True)
 class Column:
@@ -115,9 +117,9 @@ def columns(file: str) -> list[str]:
 
 
 def codebook_rows() -> list[dict[str, str]]:
-    """One row per column of every file: file, column, type, allowed, meaning."""
+    """One row per column of every file (file, column, type, allowed, meaning), then the rule for text cells."""
     return [
         {"file": file, "column": c.name, "type": c.type, "allowed": c.allowed, "meaning": c.meaning}
         for file, cols in FILES.items()
         for c in cols
-    ]
+    ] + [{"file": "(every CSV)", "column": "(text cells)", "type": "rule", "allowed": "", "meaning": CODEBOOK_NOTE}]

@@ -11,6 +11,7 @@ from typing import Any
 
 import pandas as pd
 
+from studyapp.data.analysis.csv_cells import neutralise_row, restore_frame
 from studyapp.data.export import codebook
 from studyapp.data.export.rows import FILE_ROWS, ExportOptions
 from studyapp.models import Study
@@ -20,13 +21,13 @@ BOOL_LABELS = {0: "no", 1: "yes"}
 
 
 def write_csv(path: Path, columns: list[str], rows: Iterable[Mapping[str, Any]]) -> int:
-    """One CSV with a header; returns the number of data rows."""
+    """One CSV with a header, formula-like text neutralised (``csv_cells``); returns the number of data rows."""
     n = 0
     with open(path, "w", newline="", encoding="utf-8") as fh:
         writer = csv.DictWriter(fh, fieldnames=columns, extrasaction="raise")
         writer.writeheader()
         for row in rows:
-            writer.writerow(row)
+            writer.writerow(neutralise_row(row))
             n += 1
     return n
 
@@ -38,6 +39,7 @@ def write_sav(path: Path, scores_csv: Path) -> None:
     cols = codebook.FILES["scores_wide.csv"]
     frame = pd.read_csv(scores_csv, dtype={"participant": str, "open_text": str, "exclusion_reason": str,
                                            "personality": str, "condition": str}, keep_default_na=False)
+    frame = restore_frame(frame)  # SPSS gets the text as stored, not as neutralised for spreadsheets
     for name in ("pilot", "excluded", "speed_flag", "attention_ok"):
         frame[name] = frame[name].map({"True": 1, "False": 0, True: 1, False: 0, "": None}).astype("Float64")
     numeric = [c.name for c in cols if c.type in ("float", "integer")]

@@ -8,6 +8,7 @@ from typing import Any
 
 from django.core.management.base import BaseCommand, CommandError, CommandParser
 
+from studyapp.data.analysis.csv_cells import neutralise_row
 from studyapp.design import selectors
 from studyapp.errors import StudyError
 
@@ -35,7 +36,7 @@ class Command(BaseCommand):
             writer = csv.DictWriter(fh, fieldnames=COLUMNS)
             writer.writeheader()
             for row in selectors.schedule_rows(study=obj, include_pilot=include_pilot):
-                writer.writerow(row)
+                writer.writerow(neutralise_row(row))
         finally:
             if out:
                 fh.close()
