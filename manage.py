@@ -10,6 +10,10 @@ def main() -> None:
     os.environ.setdefault("DJANGO_SETTINGS_MODULE", "studyapp.settings")
     from django.core.management import execute_from_command_line
 
+    from studyapp.infra.private_files import use_private_umask
+
+    use_private_umask()  # the database, logs, exports and keys under var/ are the owner's only
+
     execute_from_command_line(sys.argv)
 
 

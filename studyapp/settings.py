@@ -144,7 +144,9 @@ CELERY_BROKER_TRANSPORT_OPTIONS = {"visibility_timeout": 4 * 3600}
 LOGGING = {
     "version": 1,
     "disable_existing_loggers": False,
-    "handlers": {"console": {"class": "logging.StreamHandler"}},
+    # No participant token and no IP address in any log line (infra.log_redaction).
+    "filters": {"redact": {"()": "studyapp.infra.log_redaction.RedactFilter"}},
+    "handlers": {"console": {"class": "logging.StreamHandler", "filters": ["redact"]}},
     "root": {"handlers": ["console"], "level": os.environ.get("LOG_LEVEL", "WARNING")},
     # daphne announces "Listening on …" at INFO: the stack supervisor waits for that line.
     "loggers": {"daphne.server": {"level": "INFO"}},

@@ -24,7 +24,9 @@ def var_dir(env: Mapping[str, str] | None = None) -> Path:
     """
     env = os.environ if env is None else env
     path = Path(env.get("PERSONALAB_VAR_DIR", BASE_DIR / "var")).resolve()
-    path.mkdir(parents=True, exist_ok=True)
+    if not path.exists():
+        path.mkdir(parents=True)
+        path.chmod(0o700)  # private whatever the umask of the process that first asks
     return path
 
 

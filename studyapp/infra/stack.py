@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from studyapp.infra.config import BASE_DIR, redis_endpoint, var_dir
+from studyapp.infra.private_files import PRIVATE_UMASK, make_private, open_private
 
 REDIS_NOT_READY = "The embedded Redis server did not start within {timeout:.0f} s; see {log}."
 DAPHNE_NOT_READY = "The web server did not answer on {host}:{port} within {timeout:.0f} s; see {log}."
@@ -42,17 +43,18 @@ class Stack:
 
     def __post_init__(self) -> None:
         self.log_dir = self.log_dir or var_dir(self.env) / "logs"
-        self.log_dir.mkdir(parents=True, exist_ok=True)
+        self.log_dir.mkdir(mode=0o700, parents=True, exist_ok=True)
+        make_private(var_dir(self.env))
         self.env.setdefault("DJANGO_SETTINGS_MODULE", "studyapp.settings")
         self.env["PYTHONPATH"] = str(BASE_DIR) + os.pathsep + self.env.get("PYTHONPATH", "")
 
     def _spawn(self, name: str, args: list[str], pass_fds: tuple[int, ...] = ()) -> subprocess.Popen[bytes]:
         path = self.log_dir / f"{name}.log"
         path.unlink(missing_ok=True)
-        log = open(path, "ab")  # noqa: SIM115 - owned by the child
+        log = open_private(path)  # owned by the child
         proc = subprocess.Popen(
             args, cwd=BASE_DIR, env=self.env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
-            pass_fds=pass_fds,
+            pass_fds=pass_fds, umask=PRIVATE_UMASK,
         )
         self.procs.append((name, proc))
         return proc
@@ -125,7 +127,7 @@ class Stack:
         procs = [
             self._spawn(
                 f"daphne-{i + 1}" if workers > 1 else "daphne",
-                [sys.executable, "-m", "daphne", "--fd", str(fd), "studyapp.asgi:application"],
+                [sys.executable, "-m", "studyapp.infra.web", "--fd", str(fd), "studyapp.asgi:application"],
                 pass_fds=(fd,),
             )
             for i in range(workers)
