@@ -28,11 +28,14 @@ $(STAMP): pyproject.toml Makefile
 	@$(PY) -c "from robot.urdf import asset_path; asset_path()"
 	@touch $(STAMP)
 
-# System packages (Debian): espeak-ng for the robot's recorded voice, Chromium for browser tests.
+# System packages (Debian): espeak-ng for the robot's recorded voice, Chromium for browser tests, redis-server
+# (built with TLS) and openssl for the rediss:// scale-out test.
 $(SYSSTAMP):
 	@missing=""; command -v espeak-ng >/dev/null || missing="$$missing espeak-ng"; \
 	command -v chromium >/dev/null || missing="$$missing chromium"; \
 	command -v chromedriver >/dev/null || missing="$$missing chromium-driver"; \
+	command -v redis-server >/dev/null || missing="$$missing redis-server"; \
+	command -v openssl >/dev/null || missing="$$missing openssl"; \
 	if [ -n "$$missing" ]; then \
 	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
 	    echo "Installing system packages:$$missing"; \

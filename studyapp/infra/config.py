@@ -40,9 +40,12 @@ class RedisEndpoint:
 
     @property
     def celery_url(self) -> str:
-        """Celery/kombu spells unix sockets ``redis+socket://``."""
+        """Celery/kombu spells unix sockets ``redis+socket://``; over TLS it needs ``ssl_cert_reqs`` said out loud
+        (the certificate is verified unless the URL says otherwise, as redis-py does for the other clients)."""
         if self.socket_path is not None:
             return f"redis+socket://{self.socket_path}"
+        if self.url.startswith("rediss://") and "ssl_cert_reqs=" not in self.url:
+            return self.url + ("&" if "?" in self.url else "?") + "ssl_cert_reqs=required"
         return self.url
 
     @property
