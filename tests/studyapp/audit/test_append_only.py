@@ -69,3 +69,20 @@ def test_a_flush_still_wipes_the_database(paper_study):
         cursor.execute("SELECT name FROM sqlite_master WHERE type = 'trigger'")
         names = {row[0] for row in cursor.fetchall()}
     assert {"studyapp_auditentry_no_update", "studyapp_auditentry_no_delete"} <= names
+
+
+@pytest.mark.django_db
+def test_deleting_a_study_or_a_user_leaves_its_log_intact(researcher):
+    """The log outlives what it names: no cascade or SET NULL reaches the append-only table."""
+    from studyapp.audit.verify import audit_verify
+    from studyapp.models import Study
+
+    draft = Study.objects.create(name="Draft", slug="draft", seed=1)
+    audit_record(actor=researcher, action="probe", study=draft)
+    audit_record(actor="system", action="probe", study=draft)
+    key = f"study:{draft.pk}"
+    researcher.delete()
+    draft.delete()
+    entries = AuditEntry.objects.filter(chain=key).order_by("seq")
+    assert [(e.seq, e.actor_label) for e in entries] == [(1, "rita"), (2, "system")]
+    assert all(check.ok for check in audit_verify())
