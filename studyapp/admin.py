@@ -66,7 +66,7 @@ class SessionEventAdmin(admin.ModelAdmin):
 
 @admin.register(models.AuditEntry)
 class AuditEntryAdmin(admin.ModelAdmin):
-    list_display = ("at", "actor_label", "action", "target", "data_hash")
+    list_display = ("at", "chain", "seq", "actor_label", "action", "target", "entry_hash")
     list_filter = ("action",)
 
     def has_change_permission(self, request: object, obj: object = None) -> bool:

@@ -33,6 +33,10 @@ def _locked_head(key: str) -> AuditChain:
     and appends to different studies' chains do not. SQLite: transactions begin IMMEDIATE
     (settings), so the whole append already holds the database's write lock.
     """
+    head = AuditChain.objects.select_for_update().filter(key=key).first()
+    if head is not None:
+        return head
+    # A new chain: two first appends may race to create it; the loser's insert is ignored and it waits on the row.
     AuditChain.objects.bulk_create([AuditChain(key=key, length=0, head_hash=GENESIS)], ignore_conflicts=True)
     return AuditChain.objects.select_for_update().get(key=key)
 
