@@ -1,4 +1,5 @@
-"""The audit log page: who did what to a study's data, when, and the hash of what it touched."""
+"""The audit log page: who did what to a study's data, when, the hash of what it touched, and whether the
+study's hash chain is intact."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ from django.shortcuts import render
 
 from studyapp import roles
 from studyapp.audit import selectors as audit_selectors
+from studyapp.audit.verify import audit_verify
 from studyapp.data.forms import AuditFilterForm
 from studyapp.design import selectors
 from studyapp.errors import StudyError
@@ -29,4 +31,5 @@ def audit_log(request: HttpRequest, slug: str) -> HttpResponse:
         data.get("page") or 1)
     return render(request, "studyapp/data/audit.html", {
         "study": study, "page": page, "action": action, "actions": audit_selectors.audit_actions(study=study),
+        "chain": audit_verify(study=study)[0],
     })

@@ -202,3 +202,19 @@ def test_every_download_and_inline_view_is_audited(study, researcher, client, ea
     assert [(d.actor, d.details["file"], d.details["inline"]) for d in downloads] == [
         (researcher, "report.pdf", False), (researcher, "report.html", True)]
     assert downloads[0].target == f"report/{job['id']}/report.pdf" and downloads[0].study == study
+
+
+def test_audit_log_page_says_whether_the_chain_is_intact(study, researcher, client):
+    from django.db import connection
+
+    from studyapp.audit import append_only
+
+    client.force_login(researcher)
+    n = AuditEntry.objects.filter(study=study).count()
+    assert f"Hash chain: {n} entries, intact." in client.get(_urls("paper")["audit"]).content.decode()
+    edited = AuditEntry.objects.filter(study=study, action="response_submit").order_by("seq").first()
+    append_only.remove(connection)
+    AuditEntry.objects.filter(pk=edited.pk).update(target="forged")
+    append_only.install(connection)
+    body = client.get(_urls("paper")["audit"]).content.decode()
+    assert f"broken — entry #{edited.seq} of study:{study.pk} (id {edited.pk}, response_submit" in body
