@@ -190,3 +190,31 @@ def test_every_data_action_lands_in_the_audit_log(study, researcher, client, eag
     for e in AuditEntry.objects.filter(study=study, action__in=["response_exclude", "code_assign", "export",
                                                                 "report"]):
         assert e.actor == researcher and len(e.data_hash) == 64
+
+
+def test_every_download_and_inline_view_is_audited(study, researcher, client, eager):
+    client.force_login(researcher)
+    job = client.post(_urls("paper")["report"], **FETCH).json()
+    pdf = next(f["url"] for f in job["files"] if f["name"] == "report.pdf")
+    client.get(pdf)
+    client.get(job["view_url"])
+    downloads = list(AuditEntry.objects.filter(action="download").order_by("seq"))
+    assert [(d.actor, d.details["file"], d.details["inline"]) for d in downloads] == [
+        (researcher, "report.pdf", False), (researcher, "report.html", True)]
+    assert downloads[0].target == f"report/{job['id']}/report.pdf" and downloads[0].study == study
+
+
+def test_audit_log_page_says_whether_the_chain_is_intact(study, researcher, client):
+    from django.db import connection
+
+    from studyapp.audit import append_only
+
+    client.force_login(researcher)
+    n = AuditEntry.objects.filter(study=study).count()
+    assert f"Hash chain: {n} entries, intact." in client.get(_urls("paper")["audit"]).content.decode()
+    edited = AuditEntry.objects.filter(study=study, action="response_submit").order_by("seq").first()
+    append_only.remove(connection)
+    AuditEntry.objects.filter(pk=edited.pk).update(target="forged")
+    append_only.install(connection)
+    body = client.get(_urls("paper")["audit"]).content.decode()
+    assert f"broken — entry #{edited.seq} of study:{study.pk} (id {edited.pk}, response_submit" in body
