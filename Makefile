@@ -44,8 +44,9 @@ $(SYSSTAMP):
 run: setup
 	@$(PY) manage.py runstack
 
+# `make worker QUEUES=live` (or jobs, maintenance, comma-separated; default all of them).
 worker: setup
-	@$(PY) manage.py runworker
+	@$(PY) manage.py runworker --queues "$(QUEUES)"
 
 # The tests get their own var/ (database file, Redis socket, models), never the one `make run` uses.
 test: setup

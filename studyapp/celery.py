@@ -6,6 +6,8 @@ import os
 
 from celery import Celery
 
+from studyapp.infra.routing import CHECK_INTERRUPTED, MAINTENANCE, PRUNE_JOBS
+
 os.environ.setdefault("DJANGO_SETTINGS_MODULE", "studyapp.settings")
 
 app = Celery("personalab")
@@ -14,9 +16,13 @@ app.autodiscover_tasks(["studyapp"])
 
 CHECK_INTERRUPTED_EVERY_S = 10.0
 PRUNE_JOBS_EVERY_S = 6 * 3600.0
+PRUNE_JOBS_EXPIRES_S = 3600.0
 #: Periodic work, run by the one worker started with -B (``make run`` starts it so): sessions whose
-#: worker stopped beating become ``interrupted``; old finished jobs' files are pruned.
+#: worker stopped beating become ``interrupted``; old finished jobs' files are pruned. Each message
+#: expires before the next one is due, so a stopped maintenance worker never finds a pile on return.
 app.conf.beat_schedule = {
-    "check-interrupted-sessions": {"task": "studyapp.check_interrupted", "schedule": CHECK_INTERRUPTED_EVERY_S},
-    "prune-old-jobs": {"task": "studyapp.prune_jobs", "schedule": PRUNE_JOBS_EVERY_S},
+    "check-interrupted-sessions": {"task": CHECK_INTERRUPTED, "schedule": CHECK_INTERRUPTED_EVERY_S,
+                                   "options": {"queue": MAINTENANCE, "expires": CHECK_INTERRUPTED_EVERY_S}},
+    "prune-old-jobs": {"task": PRUNE_JOBS, "schedule": PRUNE_JOBS_EVERY_S,
+                       "options": {"queue": MAINTENANCE, "expires": PRUNE_JOBS_EXPIRES_S}},
 }

@@ -11,6 +11,7 @@ import secrets
 
 import dj_database_url
 
+from studyapp.infra import routing
 from studyapp.infra.config import BASE_DIR, redis_endpoint, var_dir
 
 VAR_DIR = var_dir()
@@ -133,6 +134,9 @@ CELERY_TASK_SERIALIZER = "json"
 CELERY_RESULT_SERIALIZER = "json"
 CELERY_ACCEPT_CONTENT = ["json"]
 CELERY_WORKER_PREFETCH_MULTIPLIER = 1
+# Games, jobs and periodic checks on separate queues served by separate processes (infra.routing).
+CELERY_TASK_ROUTES = routing.TASK_ROUTES
+CELERY_TASK_DEFAULT_QUEUE = routing.MAINTENANCE
 CELERY_TASK_TRACK_STARTED = True
 CELERY_BROKER_CONNECTION_RETRY_ON_STARTUP = True
 # A session may legitimately last long (the participant thinks); redelivery of an unacked task

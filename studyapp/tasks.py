@@ -12,6 +12,7 @@ from celery import Task, shared_task
 from celery.signals import worker_init, worker_ready
 from django.utils import timezone
 
+from studyapp.celery import CHECK_INTERRUPTED_EVERY_S, PRUNE_JOBS_EXPIRES_S
 from studyapp.data import jobs
 from studyapp.infra import queue
 from studyapp.live import bus as events_bus
@@ -48,13 +49,13 @@ def run_session(session_id: int) -> dict[str, object]:
             "events": outcome.events}
 
 
-@shared_task(name=queue.CHECK_INTERRUPTED)
+@shared_task(name=queue.CHECK_INTERRUPTED, expires=CHECK_INTERRUPTED_EVERY_S)
 def check_interrupted() -> list[int]:
     """Periodic (beat): running sessions whose worker stopped beating become ``interrupted``."""
     return sessions_check_interrupted(stale_after_s=LiveConfig.from_env().stale_after_s)
 
 
-@shared_task(name=queue.PRUNE_JOBS)
+@shared_task(name=queue.PRUNE_JOBS, expires=PRUNE_JOBS_EXPIRES_S)
 def prune_jobs() -> list[str]:
     """Periodic (beat): report/export/pilot jobs untouched for PERSONALAB_JOBS_KEEP_DAYS go."""
     return jobs.jobs_prune(older_than_s=jobs.jobs_keep_days() * 86400)

@@ -66,9 +66,12 @@ class LiveStack:
 
 @contextmanager
 def private_stack(var: Path, *, env: Mapping[str, str] | None = None, concurrency: int = 2, beat: bool = False,
-                  train_generator: bool = False, worker_timeout: float = 60.0) -> Iterator[LiveStack]:
+                  train_generator: bool = False, worker_timeout: float = 60.0,
+                  plan: Any = None) -> Iterator[LiveStack]:
     """Migrate, optionally train a quick Personality Generator (so sessions use the model, not the
-    rule-based fallback), start Redis, one worker (`concurrency` processes) and daphne; stop all."""
+    rule-based fallback), start Redis, the workers and daphne; stop all. Workers: one serving every
+    queue (`concurrency` processes), or with a ``plan`` (``infra.capacity.WorkerPlan``) one per
+    queue as ``make run`` starts them."""
     from studyapp.infra.stack import Stack  # it reads the var dir from ``env``: os.environ stays untouched
 
     full = {k: v for k, v in os.environ.items() if k not in ("DATABASE_URL", "REDIS_URL")}
@@ -81,7 +84,10 @@ def private_stack(var: Path, *, env: Mapping[str, str] | None = None, concurrenc
         live.manage("train_generator", "--quick", timeout=900)
     try:
         stack.start_redis()
-        stack.start_worker(concurrency=concurrency, beat=beat, timeout=worker_timeout)
+        if plan is None:
+            stack.start_worker(concurrency=concurrency, beat=beat, timeout=worker_timeout)
+        else:
+            stack.start_workers(plan, beat=beat, timeout=worker_timeout)
         stack.start_daphne(port=live.port)
         yield live
     finally:

@@ -2,7 +2,8 @@
 
 ``studyapp.tasks`` imports the services it calls, so services reach a task through the app's
 registry (filled when ``StudyappConfig.ready`` imports the tasks module) rather than by importing
-it back: the import graph stays one-way (tasks → services) with no exception.
+it back: the import graph stays one-way (tasks → services) with no exception. The names and the
+queue each task runs on live in ``infra.routing``.
 """
 
 from __future__ import annotations
@@ -10,14 +11,15 @@ from __future__ import annotations
 from celery import Task
 
 from studyapp.celery import app
-
-HEALTH_CHECK = "studyapp.health_check"
-RUN_SESSION = "studyapp.run_session"
-CHECK_INTERRUPTED = "studyapp.check_interrupted"
-PRUNE_JOBS = "studyapp.prune_jobs"
-BUILD_REPORT = "studyapp.build_report"
-BUILD_EXPORT = "studyapp.build_export"
-RUN_PILOT = "studyapp.run_pilot"
+from studyapp.infra.routing import (  # noqa: F401 - the names services use, re-exported here
+    BUILD_EXPORT,
+    BUILD_REPORT,
+    CHECK_INTERRUPTED,
+    HEALTH_CHECK,
+    PRUNE_JOBS,
+    RUN_PILOT,
+    RUN_SESSION,
+)
 
 
 def task(name: str) -> Task:

@@ -17,7 +17,9 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from studyapp.infra.capacity import WorkerPlan
 from studyapp.infra.config import BASE_DIR, redis_endpoint, var_dir
+from studyapp.infra.routing import MAINTENANCE, QUEUES
 
 REDIS_NOT_READY = "The embedded Redis server did not start within {timeout:.0f} s; see {log}."
 DAPHNE_NOT_READY = "The web server did not answer on {host}:{port} within {timeout:.0f} s; see {log}."
@@ -90,13 +92,13 @@ class Stack:
 
     def start_worker(
         self, *, name: str = "worker", concurrency: int | None = None, beat: bool = False,
-        timeout: float = 60.0, wait: bool = True,
+        timeout: float = 60.0, wait: bool = True, queues: tuple[str, ...] = QUEUES,
     ) -> subprocess.Popen[bytes]:
-        """A Celery worker; ``beat`` embeds the periodic scheduler (only one per deployment)."""
+        """A Celery worker serving ``queues``; ``beat`` embeds the periodic scheduler (one per deployment)."""
         concurrency = concurrency or int(self.env.get("CELERY_CONCURRENCY", "4"))
         node = f"{name}@{socket.gethostname()}-{os.getpid()}"
         args = [
-            sys.executable, "-m", "celery", "-A", "studyapp", "worker",
+            sys.executable, "-m", "celery", "-A", "studyapp", "worker", "-Q", ",".join(queues),
             "-n", node, "--concurrency", str(concurrency), "--loglevel", "INFO", "--without-mingle",
             "--without-gossip",
         ]
@@ -106,6 +108,20 @@ class Stack:
         if wait:
             self._wait_log(name, "ready.", timeout, WORKER_NOT_READY, proc)
         return proc
+
+    def start_workers(
+        self, plan: WorkerPlan, *, queues: tuple[str, ...] = QUEUES, beat: bool = True, timeout: float = 60.0,
+    ) -> list[subprocess.Popen[bytes]]:
+        """One worker per queue with the plan's concurrency, so a game never waits behind a job and the
+        periodic checks never wait behind either; beat rides with the maintenance worker."""
+        started = [
+            self.start_worker(name=f"worker-{q}", concurrency=plan.for_queue(q), queues=(q,),
+                              beat=beat and q == MAINTENANCE, wait=False)
+            for q in queues
+        ]
+        for (name, proc) in [(n, p) for n, p in self.procs if p in started]:
+            self._wait_log(name, "ready.", timeout, WORKER_NOT_READY, proc)
+        return started
 
     def start_daphne(
         self, *, host: str = "127.0.0.1", port: int = 8000, workers: int | None = None, timeout: float = 60.0

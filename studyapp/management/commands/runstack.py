@@ -12,6 +12,7 @@ from django.contrib.auth.models import Group
 from django.core.management import call_command
 from django.core.management.base import BaseCommand, CommandParser
 
+from studyapp.infra.capacity import worker_plan
 from studyapp.infra.stack import Stack
 from studyapp.models import Study
 from studyapp.roles import RESEARCHER
@@ -52,7 +53,10 @@ class Command(BaseCommand):
         stack = Stack()
         try:
             stack.start_redis()
-            stack.start_worker(beat=True)
+            plan = worker_plan()
+            stack.start_workers(plan, beat=True)
+            self.stdout.write(f"workers: {plan.live} live-session slots, {plan.jobs} for jobs, "
+                              f"{plan.maintenance} for the periodic checks")
             stack.start_daphne(host=host, port=port)
             self.stdout.write(self.style.SUCCESS(f"PersonaLab is running at http://{host}:{port}/  (Ctrl-C stops it)"))
             self.stdout.write(f"ready in {time.monotonic() - t0:.1f} s; logs in {stack.log_dir}")
