@@ -39,6 +39,9 @@ class Study(models.Model):
     consent_text = models.TextField(blank=True, default="")
     human_turn_reminder_s = models.PositiveIntegerField(default=20)
     human_turn_timeout_s = models.PositiveIntegerField(default=180)
+    abandon_after_s = models.PositiveIntegerField(
+        default=300, help_text="A participant disconnected from a running game this long has left: the session is "
+                               "interrupted and its slot freed; coming back resumes it from the last board.")
     webcam = models.BooleanField(
         default=False, help_text="Ask participants for the webcam so the robot perceives emotion and attention."
     )
@@ -191,6 +194,8 @@ class Session(models.Model):
     game_ended_at = models.DateTimeField(null=True, blank=True)
     ended_at = models.DateTimeField(null=True, blank=True)
     heartbeat_at = models.DateTimeField(null=True, blank=True)
+    #: When the session was last handed to the live queue: a worker must claim it within a bound.
+    queued_at = models.DateTimeField(null=True, blank=True)
     worker = models.CharField(max_length=200, blank=True, default="")
     paused_at = models.DateTimeField(null=True, blank=True)
 

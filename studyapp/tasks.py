@@ -35,12 +35,14 @@ SESSION_SOFT_LIMIT_S = 3 * 3600
 SESSION_HARD_LIMIT_S = SESSION_SOFT_LIMIT_S + 120
 
 
-@shared_task(name=queue.RUN_SESSION, acks_late=True, reject_on_worker_lost=False,
+@shared_task(name=queue.RUN_SESSION, acks_late=True, reject_on_worker_lost=False, ignore_result=True,
              soft_time_limit=SESSION_SOFT_LIMIT_S, time_limit=SESSION_HARD_LIMIT_S)
 def run_session(session_id: int) -> dict[str, object]:
     """Run one live session in this worker. Idempotent: the service claims the session first,
     so a redelivered message for a session that ended or is held by a live worker does nothing.
-    ``reject_on_worker_lost=False``: a killed worker's session is interrupted, not replayed blind."""
+    ``reject_on_worker_lost=False``: a killed worker's session is interrupted, not replayed blind.
+    ``ignore_result``: the outcome is in the session's row and events; publishing then needs only
+    the broker, so a broker outage at Start is one clear error (not a result-store failure)."""
     status = Session.objects.filter(pk=session_id).values_list("status", flat=True).first()
     if status not in RUNNING_STATUSES:  # ended, aborted or interrupted meanwhile: nothing to do
         return {"session": int(session_id), "result": "skipped", "detail": f"status {status}", "events": 0}
@@ -51,8 +53,11 @@ def run_session(session_id: int) -> dict[str, object]:
 
 @shared_task(name=queue.CHECK_INTERRUPTED, expires=CHECK_INTERRUPTED_EVERY_S)
 def check_interrupted() -> list[int]:
-    """Periodic (beat): running sessions whose worker stopped beating become ``interrupted``."""
-    return sessions_check_interrupted(stale_after_s=LiveConfig.from_env().stale_after_s)
+    """Periodic (beat): running sessions whose worker stopped beating, or that no worker claimed,
+    become ``interrupted`` (bounds: PERSONALAB_STALE_S / _UNCLAIMED_S plus the check's period)."""
+    config = LiveConfig.from_env()
+    return sessions_check_interrupted(stale_after_s=config.stale_after_s,
+                                      unclaimed_after_s=config.unclaimed_after_s)
 
 
 @shared_task(name=queue.PRUNE_JOBS, expires=PRUNE_JOBS_EXPIRES_S)
@@ -64,7 +69,7 @@ def prune_jobs() -> list[str]:
 @worker_ready.connect
 def _check_on_start(**_: object) -> None:
     """The next worker to start notices sessions a killed one left behind."""
-    check_interrupted.delay()
+    check_interrupted.apply_async(expires=CHECK_INTERRUPTED_EVERY_S)
 
 
 def _job_progress(task: Task) -> Callable[[float, str], None]:

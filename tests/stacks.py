@@ -10,7 +10,8 @@ import os
 import socket
 import subprocess
 import sys
-from collections.abc import Iterator, Mapping
+import time
+from collections.abc import Callable, Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -92,3 +93,14 @@ def private_stack(var: Path, *, env: Mapping[str, str] | None = None, concurrenc
         yield live
     finally:
         stack.stop()
+
+
+def wait_for(predicate: Callable[[], Any], timeout: float, step: float = 0.25) -> Any:
+    """Poll until ``predicate`` is truthy (returned) or the time is up (its last value)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(step)
+    return predicate()

@@ -7,13 +7,17 @@ Workers are asked for a session through the task registry after commit (``infra.
 
 from __future__ import annotations
 
+import logging
 import os
 import socket
+from collections.abc import Callable
 from datetime import timedelta
 from typing import Any
 
 from django.db import transaction
+from django.db.models import Q
 from django.utils import timezone
+from kombu import exceptions as kombu_exceptions
 
 from cognition.seeds import derived_seed
 from studyapp import errors
@@ -34,6 +38,20 @@ ABORT_NEEDS_REASON = "Please give a reason for aborting the session."
 
 PAUSED_BY_TIMEOUT = "timeout"
 PAUSED_BY_EXPERIMENTER = "experimenter"
+
+#: The participant pressed Start while the broker was down: the session is scheduled again.
+LAUNCH_QUEUE_DOWN = ("The game cannot start right now: the robot's server is not reachable. Please wait a minute "
+                     "and press Start again, or come back later with the same link. Nothing you did is lost.")
+#: An experimenter's restart or resume could not be handed to a worker: the session stays interrupted.
+RELAUNCH_QUEUE_DOWN = ("Session {session} could not be handed to a worker because the task queue is not reachable "
+                       "({error}); it stays interrupted. Try again once the broker runs.")
+REASON_QUEUE_DOWN = "the task queue was not reachable"
+REASON_WORKER_STOPPED = "the worker stopped (no heartbeat)"
+REASON_NEVER_CLAIMED = "no worker picked the session up within {seconds:.0f} s"
+#: Publishing gives up quickly: the participant is waiting for an answer on the page.
+PUBLISH_RETRY = {"max_retries": 2, "interval_start": 0.0, "interval_step": 0.5, "interval_max": 0.5}
+
+log = logging.getLogger(__name__)
 
 
 def worker_name() -> str:
@@ -60,10 +78,45 @@ def session_launch(*, session: Session) -> Session:
     session = session_start(session=session)
     session.worker = ""
     session.heartbeat_at = None
-    session.save(update_fields=["worker", "heartbeat_at"])
+    session.queued_at = timezone.now()
+    session.save(update_fields=["worker", "heartbeat_at", "queued_at"])
     status_event(session, Session.Status.RUNNING, "started", "participant")
-    queue.task(queue.RUN_SESSION).delay_on_commit(session.pk)
+    _hand_to_worker_on_commit(session.pk, _unlaunch)
     return session
+
+
+def _hand_to_worker_on_commit(session_id: int, on_unreachable: Callable[[int, Exception], str]) -> None:
+    """Publish ``run_session`` after commit; if the broker is down, ``on_unreachable`` undoes the
+    launch (so nothing stays running without a worker) and its message is raised to the caller."""
+
+    def publish() -> None:
+        try:
+            queue.task(queue.RUN_SESSION).apply_async(args=(session_id,), retry=True, retry_policy=PUBLISH_RETRY)
+        except (OSError, ConnectionError, kombu_exceptions.OperationalError) as exc:
+            log.warning("session %s not queued: %s", session_id, exc)
+            raise StudyError(on_unreachable(session_id, exc)) from exc
+
+    transaction.on_commit(publish)
+
+
+@transaction.atomic
+def _unlaunch(session_id: int, error: Exception) -> str:
+    """The participant's Start reached no broker: back to scheduled, so Start can be pressed again."""
+    session = Session.objects.select_for_update().get(pk=session_id)
+    if session.status == Session.Status.RUNNING and not session.worker:
+        session.status = Session.Status.SCHEDULED
+        session.started_at = None
+        session.queued_at = None
+        session.save(update_fields=["status", "started_at", "queued_at"])
+        status_event(session, Session.Status.SCHEDULED, REASON_QUEUE_DOWN, "system")
+    return LAUNCH_QUEUE_DOWN
+
+
+def _interrupt_unqueued(session_id: int, error: Exception) -> str:
+    """A restart or resume reached no broker: interrupted again, with the reason, for a later try."""
+    session = session_interrupt(session_id=session_id, reason=REASON_QUEUE_DOWN, worker="")
+    index = session.index if session else Session.objects.get(pk=session_id).index
+    return RELAUNCH_QUEUE_DOWN.format(session=index, error=error)
 
 
 @transaction.atomic
@@ -185,16 +238,23 @@ def session_interrupt(*, session_id: int, reason: str, worker: str | None = None
     return session
 
 
-def sessions_check_interrupted(*, stale_after_s: float, never_claimed_after_s: float = 600.0) -> list[int]:
-    """Find running sessions whose worker stopped beating (killed) and mark them interrupted."""
+def sessions_check_interrupted(*, stale_after_s: float, unclaimed_after_s: float = 120.0) -> list[int]:
+    """Nothing stays running without a worker: mark interrupted the sessions whose worker stopped
+    beating for ``stale_after_s`` (killed), and those no worker claimed within ``unclaimed_after_s``
+    of being queued (no worker serves the live queue, or the message was lost)."""
     now = timezone.now()
     stale = Session.objects.filter(status__in=RUNNING_STATUSES).exclude(worker="").filter(
-        heartbeat_at__lt=now - timedelta(seconds=stale_after_s))
-    orphan = Session.objects.filter(status__in=RUNNING_STATUSES, worker="", started_at__lt=now - timedelta(
-        seconds=never_claimed_after_s)).filter(heartbeat_at__lt=now - timedelta(seconds=never_claimed_after_s))
+        Q(heartbeat_at__lt=now - timedelta(seconds=stale_after_s)) | Q(heartbeat_at__isnull=True))
+    queued_before = now - timedelta(seconds=unclaimed_after_s)
+    # queued_at is set only when a session is handed to the live queue: a pilot's game, played
+    # in-process by its job, is never mistaken for an orphan.
+    unclaimed = Session.objects.filter(status__in=RUNNING_STATUSES, worker="", queued_at__lt=queued_before)
+    found = [(pk, REASON_WORKER_STOPPED) for pk in stale.values_list("pk", flat=True)]
+    found += [(pk, REASON_NEVER_CLAIMED.format(seconds=unclaimed_after_s))
+              for pk in unclaimed.values_list("pk", flat=True)]
     marked: list[int] = []
-    for session_id in list(stale.values_list("pk", flat=True)) + list(orphan.values_list("pk", flat=True)):
-        if session_interrupt(session_id=session_id, reason="the worker stopped (no heartbeat)"):
+    for session_id, reason in found:
+        if session_interrupt(session_id=session_id, reason=reason):
             live_state.clear(session_id)
             marked.append(session_id)
     return marked
@@ -215,12 +275,13 @@ def session_restart(*, session_id: int, actor: Any) -> Session:
     session.worker = ""
     session.heartbeat_at = None
     session.started_at = timezone.now()
+    session.queued_at = session.started_at
     session.save()
     status_event(session, Session.Status.RUNNING, "restarted", actor_label(actor))
     audit_record(actor=actor, study=session.participant.study, action="session_restart",
                           target=f"{session.participant.code}/{session.index}",
                           details={"attempt": session.attempt, "old_seed": old_seed, "seed": session.seed})
-    queue.task(queue.RUN_SESSION).delay_on_commit(session.pk)
+    _hand_to_worker_on_commit(session.pk, _interrupt_unqueued)
     return session
 
 
@@ -237,12 +298,13 @@ def session_resume(*, session_id: int, actor: Any) -> Session:
     session.status_reason = ""
     session.worker = ""
     session.heartbeat_at = None
+    session.queued_at = timezone.now()
     session.save()
     status_event(session, Session.Status.RUNNING, "resumed from the last board", actor_label(actor))
     audit_record(actor=actor, study=session.participant.study, action="session_resume",
                           target=f"{session.participant.code}/{session.index}",
                           details={"attempt": session.attempt})
-    queue.task(queue.RUN_SESSION).delay_on_commit(session.pk)
+    _hand_to_worker_on_commit(session.pk, _interrupt_unqueued)
     return session
 
 

@@ -14,7 +14,7 @@ import websockets
 
 from studyapp.infra.capacity import WorkerPlan
 from tests.integration.test_live_session import _recv, enroll, stored
-from tests.stacks import LiveStack, private_stack
+from tests.stacks import LiveStack, private_stack, wait_for
 
 pytestmark = pytest.mark.integration
 
@@ -34,16 +34,6 @@ async def _start(live: LiveStack, token: str) -> websockets.ClientConnection:
     assert (await _recv(ws))["type"] == "hello"
     await ws.send(json.dumps({"type": "start"}))
     return ws
-
-
-def _wait(predicate, timeout: float = 60.0, step: float = 0.5):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(step)
-    return predicate()
 
 
 EXPORT = """
@@ -67,13 +57,14 @@ def test_a_job_and_the_checks_run_while_every_live_slot_is_taken(one_slot):
     async def scenario() -> None:
         ws1 = await _start(live, first["token"])
         try:
-            assert _wait(lambda: stored(live, first["session"])["worker"]), "the only live slot takes game 1"
+            claimed = wait_for(lambda: stored(live, first["session"])["worker"], timeout=60)
+            assert claimed, "the only live slot takes game 1"
             ws2 = await _start(live, second["token"])
             try:
                 time.sleep(3)
                 assert stored(live, second["session"])["worker"] == "", "game 2 waits: no live slot is free"
                 job = live.py(EXPORT.format(slug="queues"))
-                state = _wait(lambda: (s := live.py(JOB.format(job=job)))[0] in ("SUCCESS", "FAILURE") and s,
+                state = wait_for(lambda: (s := live.py(JOB.format(job=job)))[0] in ("SUCCESS", "FAILURE") and s,
                               timeout=120, step=1.0)
                 assert state and state[0] == "SUCCESS", state
                 assert live.py(CHECK) == []  # the periodic check is served too, and interrupts nothing

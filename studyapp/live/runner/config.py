@@ -17,7 +17,8 @@ class LiveConfig:
     viewer: bool = True
     planner: str = "kairos"
     heartbeat_s: float = 5.0
-    stale_after_s: float = 30.0
+    stale_after_s: float = 30.0       # a worker silent this long is dead: its session is interrupted
+    unclaimed_after_s: float = 120.0  # a queued session no worker claimed this long is interrupted
     poll_s: float = 0.25
     text_pace: float = 0.0            # text embodiment: wall seconds per simulated second
     realtime: bool = True             # pybullet: pace the arm to the wall clock
@@ -26,7 +27,8 @@ class LiveConfig:
 
     @classmethod
     def from_env(cls) -> LiveConfig:
-        """Read PERSONALAB_EMBODIMENT, _VIEWER, _PLANNER, _HEARTBEAT_S, _STALE_S, _TEXT_PACE, _REALTIME."""
+        """Read PERSONALAB_EMBODIMENT, _VIEWER, _PLANNER, _HEARTBEAT_S, _STALE_S, _UNCLAIMED_S, _TEXT_PACE,
+        _REALTIME."""
         env = os.environ
         return cls(
             embodiment=env.get("PERSONALAB_EMBODIMENT", "pybullet"),
@@ -34,6 +36,7 @@ class LiveConfig:
             planner=env.get("PERSONALAB_PLANNER", "kairos"),
             heartbeat_s=float(env.get("PERSONALAB_HEARTBEAT_S", "5")),
             stale_after_s=float(env.get("PERSONALAB_STALE_S", "30")),
+            unclaimed_after_s=float(env.get("PERSONALAB_UNCLAIMED_S", "120")),
             text_pace=float(env.get("PERSONALAB_TEXT_PACE", "0")),
             realtime=env.get("PERSONALAB_REALTIME", "1") != "0",
         )

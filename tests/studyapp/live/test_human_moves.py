@@ -148,7 +148,7 @@ def test_stale_heartbeat_marks_interrupted_then_restart_and_resume(redis, partic
 
     wizard = User.objects.create_user("walter")
     queued: list[int] = []
-    monkeypatch.setattr(tasks.run_session, "delay_on_commit", lambda sid: queued.append(sid))
+    monkeypatch.setattr(tasks.run_session, "apply_async", lambda args, **kw: queued.append(args[0]))
     session = _running(participant)
     claimed = live_services.session_claim(session_id=session.pk, worker="w1", stale_after_s=30)
     assert claimed is not None

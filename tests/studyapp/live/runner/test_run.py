@@ -82,7 +82,7 @@ def test_resume_continues_from_the_last_board(redis, participant, sent, monkeypa
     monkeypatch.setattr(live_state, "pop_move", pop_then_interrupt)
     from studyapp import tasks
 
-    monkeypatch.setattr(tasks.run_session, "delay_on_commit", lambda sid: None)  # this test runs it itself
+    monkeypatch.setattr(tasks.run_session, "apply_async", lambda args, **kw: None)  # this test runs it itself
     _bot(session.pk, stop, moves)
     try:
         first = run_live_session(session.pk, config=CONFIG, worker="w1")
