@@ -16,6 +16,7 @@ from studyapp.celery import CHECK_INTERRUPTED_EVERY_S, PRUNE_JOBS_EXPIRES_S
 from studyapp.data import jobs
 from studyapp.infra import queue
 from studyapp.live import bus as events_bus
+from studyapp.live.abandonment import sessions_check_abandoned
 from studyapp.live.lifecycle import RUNNING_STATUSES, sessions_check_interrupted
 from studyapp.live.runner.config import LiveConfig
 from studyapp.live.runner.run import run_live_session
@@ -53,11 +54,12 @@ def run_session(session_id: int) -> dict[str, object]:
 
 @shared_task(name=queue.CHECK_INTERRUPTED, expires=CHECK_INTERRUPTED_EVERY_S)
 def check_interrupted() -> list[int]:
-    """Periodic (beat): running sessions whose worker stopped beating, or that no worker claimed,
-    become ``interrupted`` (bounds: PERSONALAB_STALE_S / _UNCLAIMED_S plus the check's period)."""
+    """Periodic (beat): running sessions whose worker stopped beating, that no worker claimed, or
+    whose participant left become ``interrupted`` (bounds: PERSONALAB_STALE_S / _UNCLAIMED_S /
+    Study.abandon_after_s, plus the check's period)."""
     config = LiveConfig.from_env()
     return sessions_check_interrupted(stale_after_s=config.stale_after_s,
-                                      unclaimed_after_s=config.unclaimed_after_s)
+                                      unclaimed_after_s=config.unclaimed_after_s) + sessions_check_abandoned()
 
 
 @shared_task(name=queue.PRUNE_JOBS, expires=PRUNE_JOBS_EXPIRES_S)

@@ -10,6 +10,7 @@ from channels.generic.websocket import AsyncJsonWebsocketConsumer
 from studyapp import roles
 from studyapp.errors import StudyError
 from studyapp.journey.selectors import participant_by_token
+from studyapp.live import abandonment
 from studyapp.live import bus as events_bus
 from studyapp.live import inputs as live_inputs
 from studyapp.live import lifecycle as live_services
@@ -107,13 +108,25 @@ class ParticipantSessionConsumer(_LiveBase):
             return
         await self._join(session.pk)
         await self.accept()
+        await database_sync_to_async(_participant_here)(session.pk, self.channel_name)
         summary = await database_sync_to_async(live_selectors.session_summary)(session=session, with_identity=False)
         await self.send_json({"type": "hello", "session": summary.to_dict()})
+
+    async def disconnect(self, code: int) -> None:
+        """The participant's page closed: note it (abandonment), then leave the group."""
+        if self.session_id is not None:
+            await database_sync_to_async(_participant_gone)(self.session_id, self.channel_name)
+        await super().disconnect(code)
+
+    async def _sync_then_return(self, content: dict[str, Any]) -> None:
+        """Replay first, then resume a game the participant had left: new events follow in order."""
+        await self._replay(content)
+        await database_sync_to_async(_participant_back)(self.session_id)
 
     async def receive_json(self, content: Any, **kwargs: Any) -> None:
         """Dispatch one browser message to the service that handles it."""
         kind = content.get("type") if isinstance(content, dict) else None
-        handler = {"sync": self._replay, "start": self._start, "move": self._move, "frame": self._frame,
+        handler = {"sync": self._sync_then_return, "start": self._start, "move": self._move, "frame": self._frame,
                    "bot_state": self._bot_state, "ping": self._ping}.get(kind)  # type: ignore[arg-type]
         if handler is None:
             await self._error(ERR_BAD_MESSAGE)
@@ -248,6 +261,18 @@ def _participant_and_session(token: str) -> tuple[Any, Any] | None:
     if participant is None:
         return None
     return participant, live_selectors.participant_live_session(participant=participant)
+
+
+def _participant_here(session_id: int, channel: str) -> None:
+    abandonment.participant_connected(session_id=session_id, channel=channel)
+
+
+def _participant_back(session_id: int) -> None:
+    abandonment.session_return(session_id=session_id)
+
+
+def _participant_gone(session_id: int, channel: str) -> None:
+    abandonment.participant_disconnected(session_id=session_id, channel=channel)
 
 
 def _launch(session_id: int) -> None:

@@ -9,7 +9,9 @@ through Redis under one key family per session, named here only:
 - ``frames``: webcam frames in transit (a short capped list; pixels are never written to disk);
 - ``control``: experimenter commands (pause, resume, abort, wizard overrides) for the worker;
 - ``state``: what the page needs to refuse an impossible click at once (whose turn, the board);
-- ``viewer``: ``host:port`` of the session's viser server (in the worker), so the proxy can find it.
+- ``viewer``: ``host:port`` of the session's viser server (in the worker), so the proxy can find it;
+- ``presence`` / ``left``: the participant's open game sockets (channel names) and, once the last
+  one closed, when (wall-clock seconds): the maintenance check tells a participant who left.
 
 Durable facts (status, events) live in the database; this is only the wire.
 """
@@ -17,6 +19,7 @@ Durable facts (status, events) live in the database; this is only the wire.
 from __future__ import annotations
 
 import json
+import time
 from typing import Any
 
 from studyapp.infra.config import redis_client, redis_endpoint
@@ -163,7 +166,39 @@ def viewer(session_id: int, *, r: Any = None) -> tuple[str, int] | None:
         return None
 
 
+# --- presence ----------------------------------------------------------------------------------
+def presence_join(session_id: int, channel: str, *, r: Any = None) -> None:
+    """A participant's game socket opened: they are here (whatever they left before)."""
+    pipe = (r or client()).pipeline()
+    pipe.sadd(key(session_id, "presence"), channel)
+    pipe.expire(key(session_id, "presence"), STATE_TTL_S)
+    pipe.delete(key(session_id, "left"))
+    pipe.execute()
+
+
+def presence_leave(session_id: int, channel: str, *, now: float | None = None, r: Any = None) -> None:
+    """A participant's game socket closed; when it was their last one, note the time they left."""
+    r = r or client()
+    r.srem(key(session_id, "presence"), channel)
+    if r.scard(key(session_id, "presence")) == 0:
+        r.set(key(session_id, "left"), repr(time.time() if now is None else now), ex=STATE_TTL_S)
+
+
+def presence(session_id: int, *, r: Any = None) -> tuple[int, float | None]:
+    """(open sockets, when the last one closed or None): ``(0, None)`` means never seen."""
+    r = r or client()
+    pipe = r.pipeline()
+    pipe.scard(key(session_id, "presence"))
+    pipe.get(key(session_id, "left"))
+    count, left = pipe.execute()
+    try:
+        return int(count), (float(left) if left is not None else None)
+    except ValueError:
+        return int(count), None
+
+
 def clear(session_id: int, *, r: Any = None) -> None:
-    """Drop everything live about a session (it ended or was reset)."""
+    """Drop everything live about a session (it ended or was reset); presence stays, it is about
+    the participant, not the game."""
     r = r or client()
     r.delete(*(key(session_id, part) for part in ("moves", "frames", "control", "state", "viewer", "claim")))
