@@ -22,7 +22,8 @@ from studyapp.infra.config import BASE_DIR, redis_endpoint, var_dir
 from studyapp.infra.routing import MAINTENANCE, QUEUES
 
 REDIS_NOT_READY = "The embedded Redis server did not start within {timeout:.0f} s; see {log}."
-DAPHNE_NOT_READY = "The web server did not answer on {host}:{port} within {timeout:.0f} s; see {log}."
+DAPHNE_NOT_READY = "The web server did not answer on {where} within {timeout:.0f} s; see {log}."
+DAPHNE_NOT_RUNNING = "There is no web server to restart: start it first."
 WORKER_NOT_READY = "The Celery worker did not report ready within {timeout:.0f} s; see {log}."
 
 
@@ -137,7 +138,22 @@ class Stack:
         listener.bind((host, port))
         listener.listen(512)
         self._listeners.append(listener)
-        fd = listener.fileno()
+        self._serve_daphne(listener.fileno(), workers, timeout, f"{host}:{port}")
+
+    def restart_daphne(self, timeout: float = 60.0) -> None:
+        """Kill every daphne process (``kill -9``) and start as many again on the same listening
+        socket: connections drop, new ones queue in the socket's backlog meanwhile."""
+        daphnes = [(n, p) for n, p in self.procs if n.startswith("daphne")]
+        if not daphnes or not self._listeners:
+            raise RuntimeError(DAPHNE_NOT_RUNNING)
+        for _name, proc in daphnes:
+            if proc.poll() is None:
+                os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+        self.procs[:] = [(n, p) for n, p in self.procs if (n, p) not in daphnes]
+        self._serve_daphne(self._listeners[-1].fileno(), len(daphnes), timeout, "the same socket")
+
+    def _serve_daphne(self, fd: int, workers: int, timeout: float, where: str) -> None:
         procs = [
             self._spawn(
                 f"daphne-{i + 1}" if workers > 1 else "daphne",
@@ -153,9 +169,7 @@ class Stack:
             if all(self._log_contains(name, b"Listening on") for name, p in self.procs if p in procs):
                 return
             time.sleep(0.1)
-        raise RuntimeError(
-            DAPHNE_NOT_READY.format(host=host, port=port, timeout=timeout, log=self.log_dir / "daphne*.log")
-        )
+        raise RuntimeError(DAPHNE_NOT_READY.format(where=where, timeout=timeout, log=self.log_dir / "daphne*.log"))
 
     def _log_contains(self, name: str, marker: bytes) -> bool:
         path = self.log_dir / f"{name}.log"
