@@ -25,6 +25,7 @@ PARTS: dict[str, str] = {
     "report": "studyapp.bench.report",
     "pilot": "studyapp.bench.pilot",
     "pages": "studyapp.bench.pages",
+    "faults": "studyapp.bench.faults",
 }
 
 
