@@ -17,6 +17,7 @@ from studyapp.data import jobs
 from studyapp.infra import queue
 from studyapp.live import bus as events_bus
 from studyapp.live.abandonment import sessions_check_abandoned
+from studyapp.live.admission import admission_advance
 from studyapp.live.lifecycle import RUNNING_STATUSES, sessions_check_interrupted
 from studyapp.live.runner.config import LiveConfig
 from studyapp.live.runner.run import run_live_session
@@ -48,6 +49,7 @@ def run_session(session_id: int) -> dict[str, object]:
     if status not in RUNNING_STATUSES:  # ended, aborted or interrupted meanwhile: nothing to do
         return {"session": int(session_id), "result": "skipped", "detail": f"status {status}", "events": 0}
     outcome = run_live_session(int(session_id))
+    admission_advance()  # this slot is free again: the first one waiting starts
     return {"session": outcome.session_id, "result": outcome.result, "detail": outcome.detail,
             "events": outcome.events}
 
@@ -58,8 +60,10 @@ def check_interrupted() -> list[int]:
     whose participant left become ``interrupted`` (bounds: PERSONALAB_STALE_S / _UNCLAIMED_S /
     Study.abandon_after_s, plus the check's period)."""
     config = LiveConfig.from_env()
-    return sessions_check_interrupted(stale_after_s=config.stale_after_s,
-                                      unclaimed_after_s=config.unclaimed_after_s) + sessions_check_abandoned()
+    marked = sessions_check_interrupted(stale_after_s=config.stale_after_s,
+                                        unclaimed_after_s=config.unclaimed_after_s) + sessions_check_abandoned()
+    admission_advance()  # slots freed here (or by a game that ended) go to the waiting room
+    return marked
 
 
 @shared_task(name=queue.PRUNE_JOBS, expires=PRUNE_JOBS_EXPIRES_S)

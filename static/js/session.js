@@ -150,6 +150,14 @@
       else if (msg.kind === "board") setBoard(msg.board);
     } else if (msg.type === "ack" && msg.what === "move") { state.turn = "robot"; renderBoard(); }
     else if (msg.type === "error") banner(msg.message, "warn");
+    else if (msg.type === "waiting") {
+      // The waiting room: show the place, ask again in a while (the place moves up; the game
+      // starts by itself when a slot frees and its status event arrives).
+      const minutes = Math.max(1, Math.round(msg.expected_wait_s / 60));
+      banner(T.waiting.replace("{place}", String(msg.place)).replace("{minutes}", String(minutes)), "");
+      $("#live-start").hidden = true;
+      setTimeout(() => { if (state.status === "scheduled" || state.status === "") send({ type: "start" }); }, 5000);
+    }
   }
 
   // --- the socket, with automatic reconnection ------------------------------------------------

@@ -10,7 +10,7 @@ from channels.generic.websocket import AsyncJsonWebsocketConsumer
 from studyapp import roles
 from studyapp.errors import StudyError
 from studyapp.journey.selectors import participant_by_token
-from studyapp.live import abandonment
+from studyapp.live import abandonment, admission
 from studyapp.live import bus as events_bus
 from studyapp.live import inputs as live_inputs
 from studyapp.live import lifecycle as live_services
@@ -138,9 +138,12 @@ class ParticipantSessionConsumer(_LiveBase):
 
     async def _start(self, content: dict[str, Any]) -> None:
         try:
-            await database_sync_to_async(_launch)(self.session_id)
+            admission = await database_sync_to_async(_launch)(self.session_id)
         except StudyError as exc:
             await self._error(exc.message)
+            return
+        if admission is not None and not admission.admitted:
+            await self.send_json(admission.to_message())  # the waiting room: place and expected wait
             return
         await self.send_json({"type": "ack", "what": "start"})
 
@@ -275,11 +278,11 @@ def _participant_gone(session_id: int, channel: str) -> None:
     abandonment.participant_disconnected(session_id=session_id, channel=channel)
 
 
-def _launch(session_id: int) -> None:
+def _launch(session_id: int) -> admission.Admission | None:
     session = Session.objects.get(pk=session_id)
     if session.status in (Session.Status.RUNNING, Session.Status.PAUSED):
-        return  # a second tab or a reload: the game already runs
-    live_services.session_launch(session=session)
+        return None  # a second tab or a reload: the game already runs
+    return admission.session_request_start(session=session)
 
 
 def _submit_move(session_id: int, cell: Any) -> Any:

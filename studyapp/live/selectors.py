@@ -89,3 +89,50 @@ def speech_event_of_participant(*, participant: Participant, seq: int) -> Sessio
     if session is None:
         return None
     return SessionEvent.objects.filter(session=session, seq=seq, kind="speech").first()
+
+
+# --- the waiting room -----------------------------------------------------------------------------
+#: Until a game has been played here, a game is assumed to take this long (for the expected wait).
+DEFAULT_GAME_S = 600.0
+GAMES_FOR_MEAN = 50
+
+
+def busy_slots() -> int:
+    """Live slots taken: sessions handed to the live queue that still run, are paused or wait for
+    their worker (a pilot's in-process game never was handed, so it takes none)."""
+    return Session.objects.filter(status__in=(Session.Status.RUNNING, Session.Status.PAUSED),
+                                  queued_at__isnull=False).count()
+
+
+def mean_game_s() -> float:
+    """How long the recent games took from start to board complete."""
+    rows = (Session.objects.exclude(game_ended_at=None).exclude(started_at=None)
+            .order_by("-game_ended_at").values_list("started_at", "game_ended_at")[:GAMES_FOR_MEAN])
+    spans = [(end - start).total_seconds() for start, end in rows if end > start]
+    return sum(spans) / len(spans) if spans else DEFAULT_GAME_S
+
+
+def expected_wait_s(*, place: int, capacity: int, mean_s: float | None = None) -> float:
+    """About how long the one at ``place`` waits: every slot frees once per game, in turn."""
+    mean_s = mean_game_s() if mean_s is None else mean_s
+    return round(place * mean_s / max(1, capacity), 1)
+
+
+@dataclass(frozen=True)
+class WaitingRow:
+    """One session in the waiting room, as the monitor shows it."""
+
+    session: Session
+    place: int
+    waited_s: float
+    expected_wait_s: float
+
+
+def waiting_room(*, line: list[tuple[int, float]], capacity: int, now: float) -> list[WaitingRow]:
+    """The line (from ``live.state.admission_line``) with each session's row, place and waits."""
+    sessions = Session.objects.select_related("participant__study", "participant__condition").in_bulk(
+        [sid for sid, _ in line])
+    mean_s = mean_game_s()
+    return [WaitingRow(session=sessions[sid], place=place, waited_s=round(max(0.0, now - since), 1),
+                       expected_wait_s=expected_wait_s(place=place, capacity=capacity, mean_s=mean_s))
+            for place, (sid, since) in enumerate(line, start=1) if sid in sessions]

@@ -13,6 +13,10 @@ through Redis under one key family per session, named here only:
 - ``presence`` / ``left``: the participant's open game sockets (channel names) and, once the last
   one closed, when (wall-clock seconds): the maintenance check tells a participant who left.
 
+One key family is not per session: ``personalab:admission:*``, the waiting room's first-come
+first-served line of session ids (``queue``), when each joined it (``since``) and the lock that
+lets one process at a time admit.
+
 Durable facts (status, events) live in the database; this is only the wire.
 """
 
@@ -195,6 +199,41 @@ def presence(session_id: int, *, r: Any = None) -> tuple[int, float | None]:
         return int(count), (float(left) if left is not None else None)
     except ValueError:
         return int(count), None
+
+
+# --- admission (the waiting room) ---------------------------------------------------------------
+ADMISSION = "personalab:admission:"
+ADMISSION_LOCK_S = 30
+
+
+def admission_lock(*, r: Any = None) -> Any:
+    """The one lock under which places are given and slots are filled (every web process, the checks)."""
+    return (r or client()).lock(ADMISSION + "lock", timeout=ADMISSION_LOCK_S, blocking_timeout=ADMISSION_LOCK_S)
+
+
+def admission_line(*, r: Any = None) -> list[tuple[int, float]]:
+    """The waiting room, first come first: (session id, joined at wall-clock seconds)."""
+    r = r or client()
+    ids = [int(x) for x in r.lrange(ADMISSION + "queue", 0, -1)]
+    since = r.hgetall(ADMISSION + "since")
+    joined = {int(k): float(v) for k, v in since.items()}
+    return [(i, joined.get(i, 0.0)) for i in ids]
+
+
+def admission_join(session_id: int, *, now: float | None = None, r: Any = None) -> None:
+    """Put a session at the end of the line (callers check it is not in it yet)."""
+    pipe = (r or client()).pipeline()
+    pipe.rpush(ADMISSION + "queue", session_id)
+    pipe.hset(ADMISSION + "since", str(session_id), repr(time.time() if now is None else now))
+    pipe.execute()
+
+
+def admission_leave(session_id: int, *, r: Any = None) -> None:
+    """Take a session out of the line (admitted, or gone)."""
+    pipe = (r or client()).pipeline()
+    pipe.lrem(ADMISSION + "queue", 0, session_id)
+    pipe.hdel(ADMISSION + "since", str(session_id))
+    pipe.execute()
 
 
 def clear(session_id: int, *, r: Any = None) -> None:

@@ -12,15 +12,18 @@ from django.http import Http404, HttpRequest, HttpResponse
 from django.shortcuts import render
 
 from studyapp import roles
+from studyapp.live import admission
 from studyapp.live import selectors as live_selectors
 from studyapp.live.inputs import ATTENTIONS, EMOTIONS
 
 
 @roles.role_required(roles.can_watch)
 def monitor_index(request: HttpRequest) -> HttpResponse:
-    """Running, paused and interrupted sessions, and the ones that just ended."""
+    """Running, paused and interrupted sessions, the waiting room, and the ones that just ended."""
     return render(request, "studyapp/monitor.html", {
         "live": live_selectors.live_sessions(), "recent": live_selectors.recent_sessions(),
+        "waiting": admission.waiting_room(), "capacity": admission.live_capacity(),
+        "busy": live_selectors.busy_slots(),
     })
 
 

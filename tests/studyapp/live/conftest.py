@@ -55,3 +55,13 @@ def sent(monkeypatch):
     out: list[tuple[tuple[str, ...], dict]] = []
     monkeypatch.setattr(events_bus, "_send_now", lambda groups, message, wait: out.append((groups, message)))
     return out
+
+
+@pytest.fixture
+def published(monkeypatch) -> list[int]:
+    """The run_session messages services published (the broker itself is tested on the real stack)."""
+    from studyapp import tasks
+
+    out: list[int] = []
+    monkeypatch.setattr(tasks.run_session, "apply_async", lambda args, **kw: out.append(args[0]))
+    return out

@@ -12,15 +12,6 @@ from studyapp.live import lifecycle as live_services
 from studyapp.models import Session, SessionEvent
 
 
-@pytest.fixture
-def published(monkeypatch) -> list[int]:
-    from studyapp import tasks
-
-    out: list[int] = []
-    monkeypatch.setattr(tasks.run_session, "apply_async", lambda args, **kw: out.append(args[0]))
-    return out
-
-
 def _claimed(participant) -> Session:
     session = live_services.session_launch(session=participant.sessions.get())
     assert live_services.session_claim(session_id=session.pk, worker="w1", stale_after_s=30) is not None

@@ -15,16 +15,6 @@ from studyapp.models import Session, SessionEvent
 
 
 @pytest.fixture
-def published(monkeypatch) -> list[int]:
-    """The run_session messages the services published (the broker itself is tested on the real stack)."""
-    from studyapp import tasks
-
-    out: list[int] = []
-    monkeypatch.setattr(tasks.run_session, "apply_async", lambda args, **kw: out.append(args[0]))
-    return out
-
-
-@pytest.fixture
 def broker_down(monkeypatch) -> None:
     from studyapp import tasks
 
