@@ -46,7 +46,7 @@ run: setup
 
 # `make worker QUEUES=live` (or jobs, maintenance, comma-separated; default all of them).
 worker: setup
-	@$(PY) manage.py runworker --queues "$(QUEUES)"
+	@$(PY) manage.py run_workers --queues "$(QUEUES)"
 
 # The tests get their own var/ (database file, Redis socket, models), never the one `make run` uses.
 test: setup

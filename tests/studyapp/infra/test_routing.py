@@ -40,3 +40,11 @@ def test_queue_names_are_parsed_and_checked():
     with pytest.raises(ValueError) as err:
         routing.parse_queues("live,jbos")
     assert str(err.value) == routing.UNKNOWN_QUEUE.format(name="jbos", choices="live, jobs, maintenance")
+
+
+def test_make_worker_refuses_an_unknown_queue_before_starting_anything():
+    from django.core.management import CommandError, call_command
+
+    with pytest.raises(CommandError) as err:
+        call_command("run_workers", queues="live,maintenace")
+    assert str(err.value) == routing.UNKNOWN_QUEUE.format(name="maintenace", choices="live, jobs, maintenance")

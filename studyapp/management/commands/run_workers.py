@@ -1,4 +1,6 @@
-"""``make worker``: Celery workers for an extra machine (scale-out; needs REDIS_URL)."""
+"""``make worker``: Celery workers for an extra machine (scale-out; needs REDIS_URL).
+
+Not named ``runworker``: Channels has a command of that name, and it wins (it is installed first)."""
 
 from __future__ import annotations
 
