@@ -12,6 +12,8 @@ import pytest
 import websockets
 from celery import Celery
 
+from studyapp.infra import routing
+
 pytestmark = pytest.mark.integration
 
 
@@ -44,7 +46,9 @@ def test_dashboard_task_and_websocket_round_trip(live_stack):
         url = f"ws://127.0.0.1:{live_stack.port}/ws/health/{probe}/"
         headers = {"Cookie": cookie, "Origin": live_stack.base_url}
         async with websockets.connect(url, additional_headers=headers) as ws:
-            result = celery.send_task("studyapp.health_check", args=[probe])
+            # a bare client names the queue the task is routed to (infra.routing)
+            result = celery.send_task(routing.HEALTH_CHECK, args=[probe],
+                                      queue=routing.TASK_QUEUES[routing.HEALTH_CHECK])
             message = json.loads(await asyncio.wait_for(ws.recv(), timeout=60))
             assert await asyncio.to_thread(result.get, timeout=60) == message["worker"]
             return message
