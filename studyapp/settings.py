@@ -12,6 +12,7 @@ from datetime import timedelta
 
 import dj_database_url
 
+from studyapp.infra import routing
 from studyapp.infra.config import BASE_DIR, redis_endpoint, var_dir
 from studyapp.infra.public import deployment_settings, public_site
 
@@ -151,6 +152,9 @@ CELERY_TASK_SERIALIZER = "json"
 CELERY_RESULT_SERIALIZER = "json"
 CELERY_ACCEPT_CONTENT = ["json"]
 CELERY_WORKER_PREFETCH_MULTIPLIER = 1
+# Games, jobs and periodic checks on separate queues served by separate processes (infra.routing).
+CELERY_TASK_ROUTES = routing.TASK_ROUTES
+CELERY_TASK_DEFAULT_QUEUE = routing.MAINTENANCE
 CELERY_TASK_TRACK_STARTED = True
 CELERY_BROKER_CONNECTION_RETRY_ON_STARTUP = True
 # A session may legitimately last long (the participant thinks); redelivery of an unacked task

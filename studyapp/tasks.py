@@ -12,10 +12,13 @@ from celery import Task, shared_task
 from celery.signals import worker_init, worker_ready
 from django.utils import timezone
 
+from studyapp.celery import CHECK_INTERRUPTED_EVERY_S, PRUNE_JOBS_EXPIRES_S
 from studyapp.data import jobs
 from studyapp.design.dropouts import participants_drop_inactive
 from studyapp.infra import queue
 from studyapp.live import bus as events_bus
+from studyapp.live.abandonment import sessions_check_abandoned
+from studyapp.live.admission import admission_advance
 from studyapp.live.lifecycle import RUNNING_STATUSES, sessions_check_interrupted
 from studyapp.live.runner.config import LiveConfig
 from studyapp.live.runner.run import run_live_session
@@ -35,27 +38,36 @@ SESSION_SOFT_LIMIT_S = 3 * 3600
 SESSION_HARD_LIMIT_S = SESSION_SOFT_LIMIT_S + 120
 
 
-@shared_task(name=queue.RUN_SESSION, acks_late=True, reject_on_worker_lost=False,
+@shared_task(name=queue.RUN_SESSION, acks_late=True, reject_on_worker_lost=False, ignore_result=True,
              soft_time_limit=SESSION_SOFT_LIMIT_S, time_limit=SESSION_HARD_LIMIT_S)
 def run_session(session_id: int) -> dict[str, object]:
     """Run one live session in this worker. Idempotent: the service claims the session first,
     so a redelivered message for a session that ended or is held by a live worker does nothing.
-    ``reject_on_worker_lost=False``: a killed worker's session is interrupted, not replayed blind."""
+    ``reject_on_worker_lost=False``: a killed worker's session is interrupted, not replayed blind.
+    ``ignore_result``: the outcome is in the session's row and events; publishing then needs only
+    the broker, so a broker outage at Start is one clear error (not a result-store failure)."""
     status = Session.objects.filter(pk=session_id).values_list("status", flat=True).first()
     if status not in RUNNING_STATUSES:  # ended, aborted or interrupted meanwhile: nothing to do
         return {"session": int(session_id), "result": "skipped", "detail": f"status {status}", "events": 0}
     outcome = run_live_session(int(session_id))
+    admission_advance()  # this slot is free again: the first one waiting starts
     return {"session": outcome.session_id, "result": outcome.result, "detail": outcome.detail,
             "events": outcome.events}
 
 
-@shared_task(name=queue.CHECK_INTERRUPTED)
+@shared_task(name=queue.CHECK_INTERRUPTED, expires=CHECK_INTERRUPTED_EVERY_S)
 def check_interrupted() -> list[int]:
-    """Periodic (beat): running sessions whose worker stopped beating become ``interrupted``."""
-    return sessions_check_interrupted(stale_after_s=LiveConfig.from_env().stale_after_s)
+    """Periodic (beat): running sessions whose worker stopped beating, that no worker claimed, or
+    whose participant left become ``interrupted`` (bounds: PERSONALAB_STALE_S / _UNCLAIMED_S /
+    Study.abandon_after_s, plus the check's period)."""
+    config = LiveConfig.from_env()
+    marked = sessions_check_interrupted(stale_after_s=config.stale_after_s,
+                                        unclaimed_after_s=config.unclaimed_after_s) + sessions_check_abandoned()
+    admission_advance()  # slots freed here (or by a game that ended) go to the waiting room
+    return marked
 
 
-@shared_task(name=queue.PRUNE_JOBS)
+@shared_task(name=queue.PRUNE_JOBS, expires=PRUNE_JOBS_EXPIRES_S)
 def prune_jobs() -> list[str]:
     """Periodic (beat): report/export/pilot jobs untouched for PERSONALAB_JOBS_KEEP_DAYS go."""
     return jobs.jobs_prune(older_than_s=jobs.jobs_keep_days() * 86400)
@@ -70,7 +82,7 @@ def drop_inactive() -> list[int]:
 @worker_ready.connect
 def _check_on_start(**_: object) -> None:
     """The next worker to start notices sessions a killed one left behind."""
-    check_interrupted.delay()
+    check_interrupted.apply_async(expires=CHECK_INTERRUPTED_EVERY_S)
 
 
 def _job_progress(task: Task) -> Callable[[float, str], None]:

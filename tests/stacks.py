@@ -10,7 +10,8 @@ import os
 import socket
 import subprocess
 import sys
-from collections.abc import Iterator, Mapping
+import time
+from collections.abc import Callable, Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -66,9 +67,12 @@ class LiveStack:
 
 @contextmanager
 def private_stack(var: Path, *, env: Mapping[str, str] | None = None, concurrency: int = 2, beat: bool = False,
-                  train_generator: bool = False, worker_timeout: float = 60.0) -> Iterator[LiveStack]:
+                  train_generator: bool = False, worker_timeout: float = 60.0,
+                  plan: Any = None) -> Iterator[LiveStack]:
     """Migrate, optionally train a quick Personality Generator (so sessions use the model, not the
-    rule-based fallback), start Redis, one worker (`concurrency` processes) and daphne; stop all."""
+    rule-based fallback), start Redis, the workers and daphne; stop all. Workers: one serving every
+    queue (`concurrency` processes), or with a ``plan`` (``infra.capacity.WorkerPlan``) one per
+    queue as ``make run`` starts them."""
     from studyapp.infra.stack import Stack  # it reads the var dir from ``env``: os.environ stays untouched
 
     full = {k: v for k, v in os.environ.items() if k not in ("DATABASE_URL", "REDIS_URL")}
@@ -81,8 +85,22 @@ def private_stack(var: Path, *, env: Mapping[str, str] | None = None, concurrenc
         live.manage("train_generator", "--quick", timeout=900)
     try:
         stack.start_redis()
-        stack.start_worker(concurrency=concurrency, beat=beat, timeout=worker_timeout)
+        if plan is None:
+            stack.start_worker(concurrency=concurrency, beat=beat, timeout=worker_timeout)
+        else:
+            stack.start_workers(plan, beat=beat, timeout=worker_timeout)
         stack.start_daphne(port=live.port)
         yield live
     finally:
         stack.stop()
+
+
+def wait_for(predicate: Callable[[], Any], timeout: float, step: float = 0.25) -> Any:
+    """Poll until ``predicate`` is truthy (returned) or the time is up (its last value)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(step)
+    return predicate()

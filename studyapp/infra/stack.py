@@ -17,11 +17,14 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from studyapp.infra.capacity import WorkerPlan
 from studyapp.infra.config import BASE_DIR, redis_endpoint, var_dir
 from studyapp.infra.private_files import PRIVATE_UMASK, make_private, open_private
+from studyapp.infra.routing import MAINTENANCE, QUEUES
 
 REDIS_NOT_READY = "The embedded Redis server did not start within {timeout:.0f} s; see {log}."
-DAPHNE_NOT_READY = "The web server did not answer on {host}:{port} within {timeout:.0f} s; see {log}."
+DAPHNE_NOT_READY = "The web server did not answer on {where} within {timeout:.0f} s; see {log}."
+DAPHNE_NOT_RUNNING = "There is no web server to restart: start it first."
 WORKER_NOT_READY = "The Celery worker did not report ready within {timeout:.0f} s; see {log}."
 
 
@@ -92,13 +95,13 @@ class Stack:
 
     def start_worker(
         self, *, name: str = "worker", concurrency: int | None = None, beat: bool = False,
-        timeout: float = 60.0, wait: bool = True,
+        timeout: float = 60.0, wait: bool = True, queues: tuple[str, ...] = QUEUES,
     ) -> subprocess.Popen[bytes]:
-        """A Celery worker; ``beat`` embeds the periodic scheduler (only one per deployment)."""
+        """A Celery worker serving ``queues``; ``beat`` embeds the periodic scheduler (one per deployment)."""
         concurrency = concurrency or int(self.env.get("CELERY_CONCURRENCY", "4"))
         node = f"{name}@{socket.gethostname()}-{os.getpid()}"
         args = [
-            sys.executable, "-m", "celery", "-A", "studyapp", "worker",
+            sys.executable, "-m", "celery", "-A", "studyapp", "worker", "-Q", ",".join(queues),
             "-n", node, "--concurrency", str(concurrency), "--loglevel", "INFO", "--without-mingle",
             "--without-gossip",
         ]
@@ -108,6 +111,20 @@ class Stack:
         if wait:
             self._wait_log(name, "ready.", timeout, WORKER_NOT_READY, proc)
         return proc
+
+    def start_workers(
+        self, plan: WorkerPlan, *, queues: tuple[str, ...] = QUEUES, beat: bool = True, timeout: float = 60.0,
+    ) -> list[subprocess.Popen[bytes]]:
+        """One worker per queue with the plan's concurrency, so a game never waits behind a job and the
+        periodic checks never wait behind either; beat rides with the maintenance worker."""
+        started = [
+            self.start_worker(name=f"worker-{q}", concurrency=plan.for_queue(q), queues=(q,),
+                              beat=beat and q == MAINTENANCE, wait=False)
+            for q in queues
+        ]
+        for (name, proc) in [(n, p) for n, p in self.procs if p in started]:
+            self._wait_log(name, "ready.", timeout, WORKER_NOT_READY, proc)
+        return started
 
     def start_daphne(
         self, *, host: str = "127.0.0.1", port: int = 8000, workers: int | None = None, timeout: float = 60.0
@@ -123,7 +140,22 @@ class Stack:
         listener.bind((host, port))
         listener.listen(512)
         self._listeners.append(listener)
-        fd = listener.fileno()
+        self._serve_daphne(listener.fileno(), workers, timeout, f"{host}:{port}")
+
+    def restart_daphne(self, timeout: float = 60.0) -> None:
+        """Kill every daphne process (``kill -9``) and start as many again on the same listening
+        socket: connections drop, new ones queue in the socket's backlog meanwhile."""
+        daphnes = [(n, p) for n, p in self.procs if n.startswith("daphne")]
+        if not daphnes or not self._listeners:
+            raise RuntimeError(DAPHNE_NOT_RUNNING)
+        for _name, proc in daphnes:
+            if proc.poll() is None:
+                os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+        self.procs[:] = [(n, p) for n, p in self.procs if (n, p) not in daphnes]
+        self._serve_daphne(self._listeners[-1].fileno(), len(daphnes), timeout, "the same socket")
+
+    def _serve_daphne(self, fd: int, workers: int, timeout: float, where: str) -> None:
         procs = [
             self._spawn(
                 f"daphne-{i + 1}" if workers > 1 else "daphne",
@@ -140,9 +172,7 @@ class Stack:
             if all(self._log_contains(name, b"Listening on") for name, p in self.procs if p in procs):
                 return
             time.sleep(0.1)
-        raise RuntimeError(
-            DAPHNE_NOT_READY.format(host=host, port=port, timeout=timeout, log=self.log_dir / "daphne*.log")
-        )
+        raise RuntimeError(DAPHNE_NOT_READY.format(where=where, timeout=timeout, log=self.log_dir / "daphne*.log"))
 
     def _proxy_args(self) -> list[str]:
         """Behind the lab's TLS proxy (online mode) daphne takes the client's scheme and address from it."""

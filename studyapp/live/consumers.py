@@ -10,6 +10,7 @@ from channels.generic.websocket import AsyncJsonWebsocketConsumer
 from studyapp import roles
 from studyapp.errors import StudyError
 from studyapp.journey.selectors import participant_by_token
+from studyapp.live import abandonment, admission
 from studyapp.live import bus as events_bus
 from studyapp.live import inputs as live_inputs
 from studyapp.live import lifecycle as live_services
@@ -107,13 +108,25 @@ class ParticipantSessionConsumer(_LiveBase):
             return
         await self._join(session.pk)
         await self.accept()
+        await database_sync_to_async(_participant_here)(session.pk, self.channel_name)
         summary = await database_sync_to_async(live_selectors.session_summary)(session=session, with_identity=False)
         await self.send_json({"type": "hello", "session": summary.to_dict()})
+
+    async def disconnect(self, code: int) -> None:
+        """The participant's page closed: note it (abandonment), then leave the group."""
+        if self.session_id is not None:
+            await database_sync_to_async(_participant_gone)(self.session_id, self.channel_name)
+        await super().disconnect(code)
+
+    async def _sync_then_return(self, content: dict[str, Any]) -> None:
+        """Replay first, then resume a game the participant had left: new events follow in order."""
+        await self._replay(content)
+        await database_sync_to_async(_participant_back)(self.session_id)
 
     async def receive_json(self, content: Any, **kwargs: Any) -> None:
         """Dispatch one browser message to the service that handles it."""
         kind = content.get("type") if isinstance(content, dict) else None
-        handler = {"sync": self._replay, "start": self._start, "move": self._move, "frame": self._frame,
+        handler = {"sync": self._sync_then_return, "start": self._start, "move": self._move, "frame": self._frame,
                    "bot_state": self._bot_state, "ping": self._ping}.get(kind)  # type: ignore[arg-type]
         if handler is None:
             await self._error(ERR_BAD_MESSAGE)
@@ -125,9 +138,12 @@ class ParticipantSessionConsumer(_LiveBase):
 
     async def _start(self, content: dict[str, Any]) -> None:
         try:
-            await database_sync_to_async(_launch)(self.session_id)
+            admission = await database_sync_to_async(_launch)(self.session_id)
         except StudyError as exc:
             await self._error(exc.message)
+            return
+        if admission is not None and not admission.admitted:
+            await self.send_json(admission.to_message())  # the waiting room: place and expected wait
             return
         await self.send_json({"type": "ack", "what": "start"})
 
@@ -250,11 +266,23 @@ def _participant_and_session(token: str) -> tuple[Any, Any] | None:
     return participant, live_selectors.participant_live_session(participant=participant)
 
 
-def _launch(session_id: int) -> None:
+def _participant_here(session_id: int, channel: str) -> None:
+    abandonment.participant_connected(session_id=session_id, channel=channel)
+
+
+def _participant_back(session_id: int) -> None:
+    abandonment.session_return(session_id=session_id)
+
+
+def _participant_gone(session_id: int, channel: str) -> None:
+    abandonment.participant_disconnected(session_id=session_id, channel=channel)
+
+
+def _launch(session_id: int) -> admission.Admission | None:
     session = Session.objects.get(pk=session_id)
     if session.status in (Session.Status.RUNNING, Session.Status.PAUSED):
-        return  # a second tab or a reload: the game already runs
-    live_services.session_launch(session=session)
+        return None  # a second tab or a reload: the game already runs
+    return admission.session_request_start(session=session)
 
 
 def _submit_move(session_id: int, cell: Any) -> Any:

@@ -84,3 +84,13 @@ def clicking_bot():
         return thread
 
     return start
+
+
+@pytest.fixture
+def published(monkeypatch) -> list[int]:
+    """The run_session messages services published (the broker itself is tested on the real stack)."""
+    from studyapp import tasks
+
+    out: list[int] = []
+    monkeypatch.setattr(tasks.run_session, "apply_async", lambda args, **kw: out.append(args[0]))
+    return out
