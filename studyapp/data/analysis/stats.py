@@ -24,7 +24,6 @@ Conventions
 
 from __future__ import annotations
 
-import gc
 import warnings
 from collections.abc import Sequence
 
@@ -32,7 +31,6 @@ import numpy as np
 import pandas as pd
 import pingouin as pg
 from scipy import stats as sps
-from statsmodels.stats.multitest import multipletests
 
 NAN = float("nan")
 
@@ -43,10 +41,6 @@ def _clean(values: Sequence[float] | np.ndarray | pd.Series) -> np.ndarray:
 
 
 R_EXACT_LIMIT = 50
-
-
-def _has_ties(values: np.ndarray) -> bool:
-    return np.unique(values).size < values.size
 
 
 def describe(values: Sequence[float] | np.ndarray | pd.Series) -> dict[str, float]:
@@ -61,52 +55,104 @@ def describe(values: Sequence[float] | np.ndarray | pd.Series) -> dict[str, floa
     }
 
 
+def rank_rows(values: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Average ranks within each row, NaNs left out (they get NaN), per-row tie term and count.
+
+    The tie term is sum(t^3 - t) over the groups of equal values, the quantity both rank
+    tests' variance corrections need. One sort per call for all rows: the power analysis
+    ranks thousands of simulated studies at once through this function.
+    """
+    v = np.atleast_2d(np.asarray(values, dtype=float))
+    m, n = v.shape
+    if n == 0:
+        return np.full(v.shape, NAN), np.zeros(m), np.zeros(m)
+    order = np.argsort(v, axis=1, kind="stable")  # NaNs last
+    s = np.take_along_axis(v, order, axis=1)
+    new = np.ones(s.shape, dtype=bool)
+    new[:, 1:] = s[:, 1:] != s[:, :-1]  # NaN != NaN: every NaN is a group of one
+    group = (np.cumsum(new, axis=1) - 1 + (np.arange(m) * n)[:, None]).ravel()
+    counts = np.bincount(group, minlength=m * n)
+    position = np.tile(np.arange(1, n + 1, dtype=float), m)
+    mean_rank = np.bincount(group, weights=position, minlength=m * n)[group] / counts[group]
+    ties = (counts[group].astype(float) ** 2 - 1.0).reshape(m, n).sum(axis=1)
+    ranks = np.empty_like(s)
+    np.put_along_axis(ranks, order, mean_rank.reshape(m, n), axis=1)
+    missing = np.isnan(v)
+    ranks[missing] = NAN
+    return ranks, ties, (~missing).sum(axis=1).astype(float)
+
+
+def mann_whitney_rows(x: np.ndarray, y: np.ndarray) -> dict[str, np.ndarray]:
+    """:func:`mann_whitney` on every row of two (rows × values) arrays; NaNs are left out."""
+    x, y = np.atleast_2d(np.asarray(x, dtype=float)), np.atleast_2d(np.asarray(y, dtype=float))
+    ranks, ties, _ = rank_rows(np.concatenate([x, y], axis=1))
+    n1 = (~np.isnan(x)).sum(axis=1).astype(float)
+    n2 = (~np.isnan(y)).sum(axis=1).astype(float)
+    n = n1 + n2
+    u1 = np.nansum(ranks[:, : x.shape[1]], axis=1) - n1 * (n1 + 1) / 2
+    mu = n1 * n2 / 2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.sqrt(n1 * n2 / 12 * ((n + 1) - ties / (n * (n - 1))))
+        big = np.maximum(u1, n1 * n2 - u1)
+        p = np.clip(2 * sps.norm.sf((big - mu - 0.5) / s), 0, 1)  # R's continuity correction
+        p_plain = np.clip(2 * sps.norm.sf((big - mu) / s), 0, 1)
+        r = sps.norm.isf(p_plain / 2) / np.sqrt(n)
+        rank_biserial = 1 - 2 * u1 / (n1 * n2)
+    for i in np.flatnonzero((n1 < R_EXACT_LIMIT) & (n2 < R_EXACT_LIMIT) & (ties == 0) & (n1 > 0)
+                            & (n2 > 0)):
+        p[i] = sps.mannwhitneyu(_clean(x[i]), _clean(y[i]), alternative="two-sided",
+                                method="exact").pvalue
+    empty = (n1 == 0) | (n2 == 0)
+    out = {"u": u1, "p": p, "r": r, "rank_biserial": rank_biserial}
+    for values in out.values():
+        values[empty] = NAN
+    return out
+
+
 def mann_whitney(
     g1: Sequence[float] | np.ndarray | pd.Series, g2: Sequence[float] | np.ndarray | pd.Series
 ) -> dict[str, float]:
     """Two-sided Mann–Whitney U with r and rank-biserial (see module conventions)."""
-    x, y = _clean(g1), _clean(g2)
-    if x.size == 0 or y.size == 0:
-        return {"u": NAN, "p": NAN, "r": NAN, "rank_biserial": NAN}
-    exact = (x.size < R_EXACT_LIMIT and y.size < R_EXACT_LIMIT
-             and not _has_ties(np.concatenate([x, y])))
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)
-        res = pg.mwu(x, y, alternative="two-sided", method="exact" if exact else "asymptotic",
-                     use_continuity=True)
-        approx = sps.mannwhitneyu(
-            x, y, alternative="two-sided", method="asymptotic", use_continuity=False
-        )
-    p_approx = float(approx.pvalue)
-    z = float(sps.norm.isf(p_approx / 2.0)) if np.isfinite(p_approx) else NAN
-    return {
-        "u": float(res["U_val"].iloc[0]),
-        "p": float(res["p_val"].iloc[0]),
-        "r": abs(z) / np.sqrt(x.size + y.size),
-        "rank_biserial": -float(res["RBC"].iloc[0]),
-    }
+    res = mann_whitney_rows(_clean(g1)[None, :], _clean(g2)[None, :])
+    return {key: float(values[0]) for key, values in res.items()}
+
+
+def wilcoxon_paired_rows(g1: np.ndarray, g2: np.ndarray) -> dict[str, np.ndarray]:
+    """:func:`wilcoxon_paired` on every row of two aligned (rows × pairs) arrays."""
+    a = np.atleast_2d(np.asarray(g1, dtype=float))
+    b = np.atleast_2d(np.asarray(g2, dtype=float))
+    complete = ~(np.isnan(a) | np.isnan(b))
+    pairs = complete.sum(axis=1).astype(float)
+    d = np.where(complete, b - a, NAN)
+    d[d == 0] = NAN  # zero differences dropped, as R
+    ranks, ties, count = rank_rows(np.abs(d))
+    r_plus = np.nansum(np.where(d > 0, ranks, 0.0), axis=1)
+    r_minus = np.nansum(np.where(d < 0, ranks, 0.0), axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        se = np.sqrt((count * (count + 1) * (2 * count + 1) - ties / 2) / 24)
+        z = (r_plus - count * (count + 1) / 4) / se
+        z = z - np.sign(z) * 0.5 / se  # R's continuity correction
+        p = np.clip(2 * sps.norm.sf(np.abs(z)), 0, 1)
+        rbc = (r_plus - r_minus) / (r_plus + r_minus)
+    for i in np.flatnonzero((count < R_EXACT_LIMIT) & (ties == 0) & (count > 0)
+                            & (count == pairs)):
+        keep = complete[i]
+        p[i] = sps.wilcoxon(b[i, keep], a[i, keep], alternative="two-sided",
+                            method="exact").pvalue
+    none = count == 0
+    out = {"w": r_plus, "p": p, "n": pairs, "rbc": rbc}
+    for key in ("w", "p", "rbc"):
+        out[key][none] = NAN
+    return out
 
 
 def wilcoxon_paired(
     g1: Sequence[float] | np.ndarray | pd.Series, g2: Sequence[float] | np.ndarray | pd.Series
 ) -> dict[str, float]:
     """Two-sided Wilcoxon signed-rank on complete pairs; NaN when no pair differs."""
-    a = np.asarray(g1, dtype=float)
-    b = np.asarray(g2, dtype=float)
-    keep = ~(np.isnan(a) | np.isnan(b))
-    a, b = a[keep], b[keep]
-    out = {"w": NAN, "p": NAN, "n": float(a.size), "rbc": NAN}
-    if a.size == 0 or np.all(a == b):
-        return out
-    d = b - a
-    exact = d.size < R_EXACT_LIMIT and not (np.any(d == 0) or _has_ties(np.abs(d)))
-    method = "exact" if exact else "approx"
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        two = pg.wilcoxon(b, a, alternative="two-sided", method=method, correction=True)
-        v = sps.wilcoxon(b, a, alternative="greater", method=method).statistic
-    out.update(w=float(v), p=float(two["p_val"].iloc[0]), rbc=float(two["RBC"].iloc[0]))
-    return out
+    res = wilcoxon_paired_rows(np.asarray(g1, dtype=float)[None, :],
+                               np.asarray(g2, dtype=float)[None, :])
+    return {key: float(values[0]) for key, values in res.items()}
 
 
 def one_way_anova(frame: pd.DataFrame, dv: str, between: str) -> dict[str, float]:
@@ -128,20 +174,22 @@ def one_way_anova(frame: pd.DataFrame, dv: str, between: str) -> dict[str, float
     }
 
 
+def holm_rows(pvalues: np.ndarray) -> np.ndarray:
+    """Holm-adjusted p values within each row (one family per row); NaNs stay NaN, do not count."""
+    p = np.atleast_2d(np.asarray(pvalues, dtype=float))
+    order = np.argsort(p, axis=1, kind="stable")  # NaNs last
+    s = np.take_along_axis(p, order, axis=1)
+    tests = (~np.isnan(p)).sum(axis=1, keepdims=True)
+    adjusted = np.minimum(np.fmax.accumulate((tests - np.arange(p.shape[1])) * s, axis=1), 1.0)
+    adjusted[np.isnan(s)] = NAN
+    out = np.empty_like(adjusted)
+    np.put_along_axis(out, order, adjusted, axis=1)
+    return out
+
+
 def holm(pvalues: Sequence[float] | np.ndarray | pd.Series) -> np.ndarray:
     """Holm-adjusted p values over one family; NaNs stay NaN and do not count."""
-    p = np.asarray(pvalues, dtype=float)
-    out = np.full(p.shape, NAN)
-    ok = ~np.isnan(p)
-    if ok.any():
-        # statsmodels' Holm branch calls gc.collect(); with pandas/matplotlib loaded a full
-        # collection costs ~50 ms. Freezing the heap first makes it scan only new objects.
-        gc.freeze()
-        try:
-            out[ok] = multipletests(p[ok], method="holm")[1]
-        finally:
-            gc.unfreeze()
-    return out
+    return holm_rows(np.asarray(pvalues, dtype=float)[None, :])[0]
 
 
 def cronbach_alpha(items: pd.DataFrame) -> tuple[float, float, float]:
