@@ -23,6 +23,7 @@ PARTS: dict[str, str] = {
     "perception": "cognition.perception.bench",
     "live": "studyapp.bench.live",
     "report": "studyapp.bench.report",
+    "power": "studyapp.bench.power",
     "pilot": "studyapp.bench.pilot",
     "pages": "studyapp.bench.pages",
 }

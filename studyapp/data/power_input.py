@@ -1,0 +1,48 @@
+"""Selectors: the power analysis' inputs (the study's shape and its effects) from stored rows.
+
+The shape is the study's own schedule: each condition's counterbalanced rows rebuilt from the
+study's personalities and the condition's seed exactly as the study created them
+(``design.schedule.build_schedule`` is prefix-stable, so the first rows *are* the stored ones and
+larger simulated samples continue the same balanced blocks). Effects come from the paper's
+cited cells or from the study's own sessions, read through ``report_input``.
+"""
+
+from __future__ import annotations
+
+from cognition.seeds import derived_seed
+from studyapp.data.analysis import ReportInput
+from studyapp.data.analysis.power import EffectModel, PowerDesign, estimate_effects, paper_effects
+from studyapp.data.report_input import report_input
+from studyapp.design import schedule
+from studyapp.models import Study
+
+EFFECT_SOURCES: tuple[str, ...] = ("paper", "pilot", "data")
+SOURCE_LABELS = {"pilot": "pilot", "data": "collected (non-pilot)"}
+
+
+def power_design(*, study: Study, participants: int) -> PowerDesign:
+    """Each condition's first ``participants`` schedule rows as (c, e, a) weights per session."""
+    specs = [schedule.SchedulePersonality(label=p.label, c=p.w_c, e=p.w_e, a=p.w_a)
+             for p in study.personalities.all()]
+    rows = {}
+    for condition in study.conditions.order_by("order", "key"):
+        built = schedule.build_schedule(
+            personalities=specs, sessions_per_participant=study.sessions_per_participant,
+            participants=participants, seed=derived_seed(study.seed, study.slug, condition.key),
+            allow_repeats=study.sessions_per_participant > len(specs),
+        )
+        rows[condition.key] = [[p.weights for p in row.personalities] for row in built]
+    return PowerDesign(rows=rows)
+
+
+def power_effects(*, study: Study, effects: str, within_r: float | None = None) -> EffectModel:
+    """The effect model of ``effects`` (one of EFFECT_SOURCES) for ``study``."""
+    if effects == "paper":
+        return paper_effects(within_r=within_r)
+    full = report_input(study=study, include_pilot=True)
+    pilot = full.scores_wide["pilot"].astype(bool)
+    keep = pilot if effects == "pilot" else ~pilot
+    data = ReportInput(scores_wide=full.scores_wide[keep].reset_index(drop=True),
+                       responses_long=full.responses_long, codes=full.codes, study=full.study,
+                       seed=full.seed, include_pilot=True)
+    return estimate_effects(data, source=SOURCE_LABELS[effects], within_r=within_r)
