@@ -28,11 +28,14 @@ $(STAMP): pyproject.toml Makefile
 	@$(PY) -c "from robot.urdf import asset_path; asset_path()"
 	@touch $(STAMP)
 
-# System packages (Debian): espeak-ng for the robot's recorded voice, Chromium for browser tests.
-$(SYSSTAMP):
+# System packages (Debian): espeak-ng for the robot's recorded voice, Chromium for browser tests,
+# PSPP and R (r-base-core) for the tests that open data.sav and run the export's analysis scripts.
+$(SYSSTAMP): Makefile
 	@missing=""; command -v espeak-ng >/dev/null || missing="$$missing espeak-ng"; \
 	command -v chromium >/dev/null || missing="$$missing chromium"; \
 	command -v chromedriver >/dev/null || missing="$$missing chromium-driver"; \
+	command -v pspp >/dev/null || missing="$$missing pspp"; \
+	command -v Rscript >/dev/null || missing="$$missing r-base-core"; \
 	if [ -n "$$missing" ]; then \
 	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
 	    echo "Installing system packages:$$missing"; \

@@ -109,6 +109,18 @@ FILES: Mapping[str, list[Column]] = {
 }
 
 
+# Variables data.sav adds to the scores_wide columns (one row per session; see export.spss).
+SAV_COLUMNS: tuple[Column, ...] = (
+    _c("condition_code", "integer", "1..k", "Condition as a number (see value labels)"),
+    _c("session_s", "float", ">= 0 or -9 (missing)", "Session duration in seconds, game start to questionnaire end"),
+    _c("questionnaire_s", "float", ">= 0 or -9 (missing)",
+       "Seconds spent on the questionnaire items (sum of ms_on_item / 1000)"),
+    _c("<item id>", "integer", "1..5 or -9 (missing)",
+       "Raw answer to the item (never reverse-keyed), one variable per item answered in the study "
+       "(bfi10_1 … bfi10_10, bfi10_attention, godspeed_*); its label is the item's wording"),
+)
+
+
 def columns(file: str) -> list[str]:
     """Column names of one exported file, in order."""
     return [c.name for c in FILES[file]]
@@ -118,6 +130,6 @@ def codebook_rows() -> list[dict[str, str]]:
     """One row per column of every file: file, column, type, allowed, meaning."""
     return [
         {"file": file, "column": c.name, "type": c.type, "allowed": c.allowed, "meaning": c.meaning}
-        for file, cols in FILES.items()
+        for file, cols in (*FILES.items(), ("data.sav", SAV_COLUMNS))
         for c in cols
     ]

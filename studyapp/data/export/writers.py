@@ -11,12 +11,11 @@ from typing import Any
 
 import pandas as pd
 
-from studyapp.data.export import codebook
+from studyapp.data.export import codebook, spss
 from studyapp.data.export.rows import FILE_ROWS, ExportOptions
 from studyapp.models import Study
 
 Progress = Callable[[float, str], None]
-BOOL_LABELS = {0: "no", 1: "yes"}
 
 
 def write_csv(path: Path, columns: list[str], rows: Iterable[Mapping[str, Any]]) -> int:
@@ -31,26 +30,18 @@ def write_csv(path: Path, columns: list[str], rows: Iterable[Mapping[str, Any]])
     return n
 
 
-def write_sav(path: Path, scores_csv: Path) -> None:
-    """scores_wide as SPSS with variable labels (from the codebook) and value labels."""
+def write_sav(path: Path, out_dir: Path) -> None:
+    """data.sav from the exported scores_wide, responses_long and sessions CSVs, with the SPSS
+    dictionary of ``export.spss`` (measures, value labels, missing values, variable labels)."""
     import pyreadstat
 
-    cols = codebook.FILES["scores_wide.csv"]
-    frame = pd.read_csv(scores_csv, dtype={"participant": str, "open_text": str, "exclusion_reason": str,
-                                           "personality": str, "condition": str}, keep_default_na=False)
-    for name in ("pilot", "excluded", "speed_flag", "attention_ok"):
-        frame[name] = frame[name].map({"True": 1, "False": 0, True: 1, False: 0, "": None}).astype("Float64")
-    numeric = [c.name for c in cols if c.type in ("float", "integer")]
-    for name in numeric:
-        frame[name] = pd.to_numeric(frame[name].replace("", None), errors="coerce")
-    conditions = sorted(frame["condition"].unique()) if len(frame) else []
-    frame["condition_code"] = frame["condition"].map({c: i + 1 for i, c in enumerate(conditions)}).astype("Float64")
-    labels = {c.name: c.meaning[:250] for c in cols}
-    labels["condition_code"] = "Condition as a number (see value labels)"
-    value_labels = {n: BOOL_LABELS for n in ("pilot", "excluded", "speed_flag", "attention_ok")}
-    value_labels["condition_code"] = {i + 1: c for i, c in enumerate(conditions)}
-    frame = frame.astype({c: "float64" for c in frame.columns if str(frame[c].dtype) == "Float64"})
-    pyreadstat.write_sav(frame, str(path), column_labels=labels, variable_value_labels=value_labels)
+    def read(name: str) -> pd.DataFrame:
+        return pd.read_csv(out_dir / name, dtype=str, keep_default_na=False)
+
+    sav = spss.spss_file(read("scores_wide.csv"), read("responses_long.csv"), read("sessions.csv"))
+    pyreadstat.write_sav(sav.frame, str(path), column_labels=sav.labels,
+                         variable_value_labels=sav.value_labels, variable_measure=sav.measure,
+                         missing_ranges=sav.missing)
 
 
 def export_study(*, study: Study, out_dir: Path, options: ExportOptions, progress: Progress | None = None
@@ -69,7 +60,7 @@ def export_study(*, study: Study, out_dir: Path, options: ExportOptions, progres
                                        codebook.codebook_rows())
     if progress:
         progress((steps - 1) / steps, "writing data.sav")
-    write_sav(out_dir / "data.sav", out_dir / "scores_wide.csv")
+    write_sav(out_dir / "data.sav", out_dir)
     if progress:
         progress(1.0, "done")
     return counts
