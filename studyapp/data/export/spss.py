@@ -64,7 +64,8 @@ def _items_wide(responses: pd.DataFrame) -> tuple[pd.DataFrame, dict[str, str]]:
     values = responses.pivot_table(index=SESSION_KEY, columns="item", values="value", aggfunc="last")
     instrument_of = dict(zip(responses["item"], responses["instrument"], strict=True))
     values = values[sorted(values.columns, key=lambda i: (instrument_of[i], _natural_key(i)))]
-    seconds = pd.to_numeric(responses["ms_on_item"], errors="coerce").groupby(
+    ms = responses["ms_on_item"] if "ms_on_item" in responses else pd.Series(float("nan"), responses.index)
+    seconds = pd.to_numeric(ms, errors="coerce").groupby(
         [responses["participant"], responses["session_index"]]).sum(min_count=1) / 1000.0
     values[QUESTIONNAIRE_S.name] = seconds.reindex(values.index)
     return values.reset_index(), instrument_of
@@ -93,8 +94,8 @@ def _keyed(frame: pd.DataFrame) -> pd.DataFrame:
 
 def spss_file(scores: pd.DataFrame, responses: pd.DataFrame, sessions: pd.DataFrame) -> SpssFile:
     """data.sav of the exported sessions (scores_wide rows, in order) and its dictionary."""
-    cols = codebook.FILES["scores_wide.csv"]
     scores, responses, sessions = (_keyed(f) for f in (scores, responses, sessions))
+    cols = [c for c in codebook.FILES["scores_wide.csv"] if c.name in scores]
     responses["value"] = pd.to_numeric(responses["value"].replace("", None), errors="coerce")
     frame = scores
     for name in FLAGS:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import hashlib
+import shutil
 import zipfile
 from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
@@ -44,6 +45,18 @@ def write_sav(path: Path, out_dir: Path) -> None:
                          missing_ranges=sav.missing)
 
 
+SCRIPTS_DIR = Path(__file__).with_name("scripts")
+SCRIPTS: tuple[str, ...] = ("analysis.R", "analysis.sps")
+
+
+def write_scripts(out_dir: Path) -> list[Path]:
+    """The R and SPSS scripts that recompute the report's tables from the export folder alone."""
+    paths = [out_dir / name for name in SCRIPTS]
+    for path in paths:
+        shutil.copyfile(SCRIPTS_DIR / path.name, path)
+    return paths
+
+
 def export_study(*, study: Study, out_dir: Path, options: ExportOptions, progress: Progress | None = None
                  ) -> dict[str, int]:
     """Write every file, the codebook and data.sav into ``out_dir``; returns rows per file."""
@@ -61,6 +74,7 @@ def export_study(*, study: Study, out_dir: Path, options: ExportOptions, progres
     if progress:
         progress((steps - 1) / steps, "writing data.sav")
     write_sav(out_dir / "data.sav", out_dir)
+    write_scripts(out_dir)
     if progress:
         progress(1.0, "done")
     return counts
