@@ -100,6 +100,16 @@ def run_pilot(self: Task, study_id: int, participants: int, seed: int, user_id: 
                               seed=int(seed), user_id=user_id, progress=_job_progress(self))
 
 
+@shared_task(bind=True, name=queue.RUN_POWER, acks_late=True)
+def run_power(self: Task, study_id: int, effects: str, participants: list[int], simulations: int, alpha: float,
+              target: float, seed: int, user_id: int | None) -> dict[str, object]:
+    """The dashboard's "Power analysis": simulated studies through the report's tests, into var/jobs/<task id>/."""
+    return jobs.power_job_run(job_id=self.request.id, study_id=int(study_id), effects=str(effects),
+                              participants=[int(n) for n in participants], simulations=int(simulations),
+                              alpha=float(alpha), target=float(target), seed=int(seed), user_id=user_id,
+                              progress=_job_progress(self))
+
+
 @worker_init.connect
 def _warm_report_imports(**_: object) -> None:
     """Load the analysis stack (pandas, scipy, pingouin, matplotlib) once in the worker's parent, before

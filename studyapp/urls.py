@@ -31,6 +31,7 @@ dashboard_patterns = (
         path("studies/<slug:slug>/data/export/", data.export_start, name="export_start"),
         path("studies/<slug:slug>/data/report/", data.report_start, name="report_start"),
         path("studies/<slug:slug>/data/pilot/", data.pilot_start, name="pilot_start"),
+        path("studies/<slug:slug>/data/power/", data.power_start, name="power_start"),
         path("studies/<slug:slug>/data/jobs/<uuid:job_id>/", data.job_status, name="job_status"),
         path("studies/<slug:slug>/data/jobs/<uuid:job_id>/files/<str:name>", data.job_file, name="job_file"),
         path("studies/<slug:slug>/coding/", coding.coding, name="coding"),

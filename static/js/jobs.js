@@ -23,6 +23,24 @@
       count(r.valid_boards, "valid board") + ") in " + Math.round(r.wall_s) + " s; the robot used " + robot + ".";
   }
 
+  // The power job's answer to "how many participants?": the smallest simulated N per Table 2 row.
+  function powerSummary(r) {
+    var rows = r.smallest_n_table2 || {};
+    var parts = Object.keys(rows).map(function (test) {
+      return test + ": " + (rows[test] === null ? "not reached" : rows[test]);
+    });
+    if (!parts.length) { return ""; }
+    return "Smallest N per condition reaching " + Math.round((r.target || 0.8) * 100) + "% (effects: " +
+      r.source + ") — " + parts.join("; ") + ".";
+  }
+
+  function summary(job) {
+    if (!job.done) { return ""; }
+    if (job.kind === "pilot") { return pilotSummary(job.result || {}); }
+    if (job.kind === "power") { return powerSummary(job.result || {}); }
+    return "";
+  }
+
   function count(n, noun) { return n + " " + noun + (n === 1 ? "" : "s"); }
 
   function render(job) {
@@ -35,13 +53,13 @@
     text(box.querySelector("[data-job-message]"), Math.round((job.fraction || 0) * 100) + "% " + (job.message || ""));
     var err = box.querySelector("[data-job-error]");
     if (err) { err.hidden = !job.error; text(err, job.error || ""); }
-    text(box.querySelector("[data-job-summary]"), job.done && job.kind === "pilot" ? pilotSummary(job.result || {}) : "");
+    text(box.querySelector("[data-job-summary]"), summary(job));
     var list = box.querySelector("[data-job-files]");
     if (list && job.done) {
       list.replaceChildren();
       if (job.view_url) {
         var li = document.createElement("li");
-        var open = link(job.view_url, "Open report.html in a new tab");
+        var open = link(job.view_url, job.kind === "power" ? "Open the power curve in a new tab" : "Open report.html in a new tab");
         open.target = "_blank";
         open.rel = "noopener";
         li.appendChild(open);

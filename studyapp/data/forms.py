@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from django import forms
 
+TOO_MANY_PARTICIPANTS = "at most 1000 participants per condition can be simulated here"
+
 
 class ExportJobForm(forms.Form):
     """What an export should include."""
@@ -24,6 +26,31 @@ class PilotJobForm(forms.Form):
     participants = forms.IntegerField(min_value=1, max_value=500, initial=4,
                                       label="Simulated participants (pilot, never counted in the balance)")
     seed = forms.IntegerField(min_value=0, max_value=2**31, initial=0)
+
+
+class PowerJobForm(forms.Form):
+    """A power analysis: whose effects, which sample sizes, how many simulated studies."""
+
+    effects = forms.ChoiceField(choices=(("paper", "the paper's Table 2"), ("pilot", "this study's pilot"),
+                                         ("data", "this study's collected sessions")), initial="paper")
+    participants = forms.CharField(max_length=100, initial="24,36,48,72",
+                                   label="Participants per condition (comma-separated)")
+    simulations = forms.IntegerField(min_value=10, max_value=20000, initial=1000, label="Simulated studies per size")
+    alpha = forms.FloatField(min_value=0.0001, max_value=0.5, initial=0.05)
+    target = forms.FloatField(min_value=0.05, max_value=0.99, initial=0.8, label="Target power")
+    seed = forms.IntegerField(min_value=0, max_value=2**31, initial=0)
+
+    def clean_participants(self) -> list[int]:
+        from studyapp.data.analysis.power import PowerError, check_inputs, parse_participants
+
+        try:
+            sizes = parse_participants(self.cleaned_data["participants"])
+            check_inputs(participants=sizes, simulations=1, alpha=0.05, target=0.8)
+        except PowerError as exc:
+            raise forms.ValidationError(str(exc)) from exc
+        if max(sizes) > 1000:
+            raise forms.ValidationError(TOO_MANY_PARTICIPANTS)
+        return sizes
 
 
 class CodeForm(forms.Form):

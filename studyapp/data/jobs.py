@@ -33,7 +33,7 @@ from studyapp.models import Study
 if TYPE_CHECKING:  # the analysis stack (pandas, scipy, matplotlib) loads only when a job runs
     from studyapp.data.analysis import ReportResult
 
-Kind = Literal["export", "report", "pilot"]
+Kind = Literal["export", "report", "pilot", "power"]
 Progress = Callable[[float, str], None]
 State = Literal["PENDING", "PROGRESS", "SUCCESS", "FAILURE"]
 STATUS_FILE = "status.json"
@@ -42,6 +42,8 @@ EXPORT_DIR = "export"
 EXPORT_ZIP = "export.zip"
 REPORT_ZIP = "report.zip"
 HTML_NAME = "report.html"
+POWER_DIR = "power"
+CURVE_NAME = "power_curve.png"
 SAFE_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]{0,120}")
 
 BAD_JOB_ID = "Not a job id: {job_id!r}."
@@ -166,7 +168,7 @@ def job_file(*, status: JobStatus, name: str) -> Path | None:
     if status.state != "SUCCESS" or name not in status.files or not SAFE_NAME.fullmatch(name):
         return None
     base = job_dir(status.id)
-    for candidate in (base / name, base / REPORT_DIR / name):
+    for candidate in (base / name, base / REPORT_DIR / name, base / POWER_DIR / name):
         if candidate.is_file():
             return candidate
     return None
@@ -303,6 +305,29 @@ def pilot_job_run(*, job_id: str, study_id: int, participants: int, seed: int, u
     return _run(job_id, study_id, REPORT_DIR, work, progress)
 
 
+def power_job_run(*, job_id: str, study_id: int, effects: str, participants: list[int], simulations: int,
+                  alpha: float, target: float, seed: int, user_id: int | None,
+                  progress: Progress | None = None) -> dict[str, Any]:
+    """Run a power analysis job: power.csv, power.json and the curve in ``<job>/power/``."""
+    from studyapp.data.analysis.power_output import write_power
+    from studyapp.data.power_input import power_run
+
+    def work(status: JobStatus, say: Progress, study: Study, out: Path) -> None:
+        say(0.0, "simulating studies")
+        result = power_run(study=study, effects=effects, participants=participants, simulations=simulations,
+                           alpha=alpha, target=target, within_r=None, seed=seed,
+                           progress=lambda f, m: say(0.98 * f, m))
+        files = write_power(result, out)
+        status.files = [p.name for p in files]
+        status.result = {"source": result.model.source, "target": target,
+                         "smallest_n_table2": result.smallest_n}
+        audit_record(actor=_actor(user_id, "task:run_power"), action="power", study=study, target=study.slug,
+                     details={"effects": effects, "participants": participants, "simulations": simulations,
+                              "alpha": alpha, "target": target, "seed": seed})
+
+    return _run(job_id, study_id, POWER_DIR, work, progress)
+
+
 def _send(status: JobStatus, send: Callable[[], object]) -> JobStatus:
     """Publish the task; a broker that is down becomes a failed job the page can show, not a 500."""
     try:
@@ -337,6 +362,17 @@ def pilot_enqueue(*, study: Study, participants: int, seed: int, user: Any) -> J
     status = job_create(kind="pilot", study=study, user=user, params={"participants": participants, "seed": seed})
     return _send(status, lambda: queue.task(queue.RUN_PILOT).apply_async(
         args=(study.pk, participants, seed, status.user_id), task_id=status.id))
+
+
+def power_enqueue(*, study: Study, effects: str, participants: list[int], simulations: int, alpha: float,
+                  target: float, seed: int, user: Any) -> JobStatus:
+    """Queue a power analysis for the worker (progress per simulated batch)."""
+    params = {"effects": effects, "participants": participants, "simulations": simulations, "alpha": alpha,
+              "target": target, "seed": seed}
+    status = job_create(kind="power", study=study, user=user, params=params)
+    return _send(status, lambda: queue.task(queue.RUN_POWER).apply_async(
+        args=(study.pk, effects, participants, simulations, alpha, target, seed, status.user_id),
+        task_id=status.id))
 
 
 def study_jobs(*, study: Study, limit: int = 10) -> list[JobStatus]:

@@ -4,14 +4,26 @@ The shape is the study's own schedule: each condition's counterbalanced rows reb
 study's personalities and the condition's seed exactly as the study created them
 (``design.schedule.build_schedule`` is prefix-stable, so the first rows *are* the stored ones and
 larger simulated samples continue the same balanced blocks). Effects come from the paper's
-cited cells or from the study's own sessions, read through ``report_input``.
+cited cells or from the study's own sessions, read through ``report_input``; ``power_run`` puts
+them together for the command and the dashboard job.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 from cognition.seeds import derived_seed
 from studyapp.data.analysis import ReportInput
-from studyapp.data.analysis.power import EffectModel, PowerDesign, estimate_effects, paper_effects
+from studyapp.data.analysis.power import (
+    EffectModel,
+    PowerDesign,
+    PowerResult,
+    Progress,
+    check_inputs,
+    estimate_effects,
+    paper_effects,
+    power_analysis,
+)
 from studyapp.data.report_input import report_input
 from studyapp.design import schedule
 from studyapp.models import Study
@@ -46,3 +58,15 @@ def power_effects(*, study: Study, effects: str, within_r: float | None = None) 
                        responses_long=full.responses_long, codes=full.codes, study=full.study,
                        seed=full.seed, include_pilot=True)
     return estimate_effects(data, source=SOURCE_LABELS[effects], within_r=within_r)
+
+
+def power_run(*, study: Study, effects: str, participants: Sequence[int], simulations: int,
+              alpha: float, target: float, within_r: float | None, seed: int,
+              progress: Progress | None = None) -> PowerResult:
+    """The power analysis of ``study`` as the command and the dashboard job run it."""
+    check_inputs(participants=participants, simulations=simulations, alpha=alpha, target=target,
+                 within_r=within_r)
+    model = power_effects(study=study, effects=effects, within_r=within_r)
+    return power_analysis(model, power_design(study=study, participants=max(participants)),
+                          participants=participants, simulations=simulations, alpha=alpha,
+                          target=target, seed=seed, progress=progress)

@@ -18,6 +18,7 @@ PRUNE_JOBS = "studyapp.prune_jobs"
 BUILD_REPORT = "studyapp.build_report"
 BUILD_EXPORT = "studyapp.build_export"
 RUN_PILOT = "studyapp.run_pilot"
+RUN_POWER = "studyapp.run_power"
 
 
 def task(name: str) -> Task:

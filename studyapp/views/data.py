@@ -5,6 +5,7 @@ from __future__ import annotations
 from uuid import UUID
 
 from django.contrib import messages
+from django.forms import Form
 from django.http import FileResponse, Http404, HttpRequest, HttpResponse, JsonResponse
 from django.shortcuts import redirect, render
 from django.urls import reverse
@@ -12,7 +13,7 @@ from django.views.decorators.http import require_GET, require_POST
 
 from studyapp import roles
 from studyapp.data import jobs
-from studyapp.data.forms import ExportJobForm, PilotJobForm, ReportJobForm
+from studyapp.data.forms import ExportJobForm, PilotJobForm, PowerJobForm, ReportJobForm
 from studyapp.models import Study
 from studyapp.views.common import study_or_404
 
@@ -35,7 +36,8 @@ def _job_json(study: Study, status: jobs.JobStatus) -> dict[str, object]:
         return base + ("?inline=1" if inline else "")
 
     files = [{"name": n, "url": url(n)} for n in status.files]
-    view = url(jobs.HTML_NAME, inline=True) if jobs.HTML_NAME in status.files else ""
+    shown = next((n for n in (jobs.HTML_NAME, jobs.CURVE_NAME) if n in status.files), "")
+    view = url(shown, inline=True) if shown else ""
     return {"id": status.id, "kind": status.kind, "state": status.state, "fraction": status.fraction,
             "message": status.message, "error": status.error, "done": status.done, "files": files,
             "view_url": view, "result": status.result,
@@ -54,6 +56,7 @@ def data_page(request: HttpRequest, slug: str) -> HttpResponse:
     recent = [_job_json(study, s) for s in jobs.study_jobs(study=study)]
     return render(request, "studyapp/data/data.html", {
         "study": study, "export_form": ExportJobForm(), "report_form": ReportJobForm(), "pilot_form": PilotJobForm(),
+        "power_form": PowerJobForm(),
         "jobs": recent,
     })
 
@@ -61,6 +64,15 @@ def data_page(request: HttpRequest, slug: str) -> HttpResponse:
 def _started(request: HttpRequest, study: Study, status: jobs.JobStatus) -> HttpResponse:
     if _wants_json(request):
         return JsonResponse(_job_json(study, status), status=202)
+    return redirect("dashboard:data", slug=study.slug)
+
+
+def _refused(request: HttpRequest, study: Study, form: Form, what: str) -> HttpResponse:
+    """An invalid job form: the problems in plain words (JSON 400, or a message on the page)."""
+    problems = "; ".join(f"{field}: {message}" for field, errors in form.errors.items() for message in errors)
+    if _wants_json(request):
+        return JsonResponse({"error": problems}, status=400)
+    messages.error(request, f"The {what} form was invalid: {problems}")
     return redirect("dashboard:data", slug=study.slug)
 
 
@@ -96,12 +108,24 @@ def pilot_start(request: HttpRequest, slug: str) -> HttpResponse:
     study = study_or_404(slug)
     form = PilotJobForm(request.POST)
     if not form.is_valid():
-        if _wants_json(request):
-            return JsonResponse({"error": form.errors.as_text()}, status=400)
-        messages.error(request, "The pilot form was invalid: " + form.errors.as_text())
-        return redirect("dashboard:data", slug=study.slug)
+        return _refused(request, study, form, "pilot")
     status = jobs.pilot_enqueue(study=study, participants=form.cleaned_data["participants"],
                                 seed=form.cleaned_data["seed"], user=request.user)
+    return _started(request, study, status)
+
+
+@require_POST
+@roles.role_required(roles.can_design)
+def power_start(request: HttpRequest, slug: str) -> HttpResponse:
+    """Queue a power analysis (power table, smallest N per Table 2 row, the power curve)."""
+    study = study_or_404(slug)
+    form = PowerJobForm(request.POST)
+    if not form.is_valid():
+        return _refused(request, study, form, "power analysis")
+    data = form.cleaned_data
+    status = jobs.power_enqueue(study=study, effects=data["effects"], participants=data["participants"],
+                                simulations=data["simulations"], alpha=data["alpha"], target=data["target"],
+                                seed=data["seed"], user=request.user)
     return _started(request, study, status)
 
 

@@ -404,6 +404,17 @@ def wilson_interval(successes: np.ndarray, trials: int, z: float = WILSON_Z) -> 
     return centre - half, centre + half
 
 
+def parse_participants(text: str) -> list[int]:
+    """"24,36,48" -> [24, 36, 48]; anything else is refused with the researcher's words."""
+    try:
+        values = [int(part) for part in str(text).split(",") if part.strip()]
+    except ValueError:
+        raise PowerError(BAD_PARTICIPANTS.format(value=text)) from None
+    if not values:
+        raise PowerError(BAD_PARTICIPANTS.format(value=text))
+    return values
+
+
 def check_inputs(*, participants: Sequence[int], simulations: int, alpha: float, target: float,
                  within_r: float | None = None) -> None:
     """Refuse values a researcher mistyped, before any work, with a message naming them."""

@@ -13,28 +13,16 @@ from typing import Any
 from django.core.management.base import BaseCommand, CommandError, CommandParser
 
 from studyapp.data.analysis.power import (
-    BAD_PARTICIPANTS,
     DEFAULT_ALPHA,
     DEFAULT_TARGET,
     PowerError,
     check_inputs,
-    power_analysis,
+    parse_participants,
 )
 from studyapp.data.analysis.power_output import summary_lines, write_power
-from studyapp.data.power_input import EFFECT_SOURCES, power_design, power_effects
+from studyapp.data.power_input import EFFECT_SOURCES, power_run
 from studyapp.design import selectors
 from studyapp.errors import StudyError
-
-
-def parse_participants(text: str) -> list[int]:
-    """"24,36,48" -> [24, 36, 48]; anything else is refused with the researcher's words."""
-    try:
-        values = [int(part) for part in text.split(",") if part.strip()]
-    except ValueError:
-        raise PowerError(BAD_PARTICIPANTS.format(value=text)) from None
-    if not values:
-        raise PowerError(BAD_PARTICIPANTS.format(value=text))
-    return values
 
 
 class Command(BaseCommand):
@@ -71,10 +59,8 @@ class Command(BaseCommand):
             sizes = parse_participants(participants)
             check_inputs(participants=sizes, simulations=simulations, alpha=alpha, target=target,
                          within_r=within_r)
-            model = power_effects(study=obj, effects=effects, within_r=within_r)
-            result = power_analysis(model, power_design(study=obj, participants=max(sizes)),
-                                    participants=sizes, simulations=simulations, alpha=alpha,
-                                    target=target, seed=seed)
+            result = power_run(study=obj, effects=effects, participants=sizes, simulations=simulations,
+                               alpha=alpha, target=target, within_r=within_r, seed=seed)
         except PowerError as exc:
             raise CommandError(str(exc)) from exc
         files = write_power(result, out) if out is not None else []
