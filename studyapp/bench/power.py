@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import time
 
-from studyapp.data.analysis.power import paper_design, paper_effects, power_analysis
+from studyapp.data.analysis.power import paper_effects, power_analysis
+from studyapp.data.power_input import paper_design
 
 SIZES = (24, 36, 48, 72)
 SIMULATIONS = 1000

@@ -24,12 +24,23 @@ from studyapp.data.analysis.power import (
     paper_effects,
     power_analysis,
 )
+from studyapp.data.analysis.schema import CONDITIONS
 from studyapp.data.report_input import report_input
 from studyapp.design import schedule
 from studyapp.models import Study
 
 EFFECT_SOURCES: tuple[str, ...] = ("paper", "pilot", "data")
 SOURCE_LABELS = {"pilot": "pilot", "data": "collected (non-pilot)"}
+
+
+def paper_design(*, participants: int, seed: int) -> PowerDesign:
+    """The paper's schedule (12 two-trait personalities, 3 sessions) in both conditions, seeded per
+    condition; for the benchmark and tests that have no stored study."""
+    return PowerDesign(rows={
+        condition: [[p.weights for p in row.personalities] for row in schedule.build_schedule(
+            personalities=schedule.paper_personalities(), sessions_per_participant=3,
+            participants=participants, seed=derived_seed(seed, condition))]
+        for condition in CONDITIONS})
 
 
 def power_design(*, study: Study, participants: int) -> PowerDesign:

@@ -46,12 +46,10 @@ from studyapp.data.analysis.sample import analysed, in_scope
 from studyapp.data.analysis.schema import (
     BFI10_INSTRUMENT,
     BFI10_SCALES,
-    CONDITIONS,
     SCORE_COLUMNS,
     ReportInput,
     ordered_conditions,
 )
-from studyapp.design.schedule import build_schedule, paper_personalities
 
 PAPER_EFFECTS_FILE = Path(__file__).with_name("paper_effects.toml")
 #: Latent correlation of one participant's sessions when the data cannot tell (the paper reports
@@ -130,16 +128,6 @@ class PowerDesign:
     @property
     def conditions(self) -> list[str]:
         return ordered_conditions(pd.Series(list(self.rows)))
-
-
-def paper_design(*, participants: int, seed: int) -> PowerDesign:
-    """The paper's schedule (12 two-trait personalities, 3 sessions) in both conditions, seeded per
-    condition; for benchmarks and tests that have no stored study."""
-    return PowerDesign(rows={
-        condition: [[p.weights for p in row.personalities] for row in build_schedule(
-            personalities=paper_personalities(), sessions_per_participant=3,
-            participants=participants, seed=derived_seed(seed, condition))]
-        for condition in CONDITIONS})
 
 
 @dataclass(frozen=True)

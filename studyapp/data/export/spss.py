@@ -39,6 +39,7 @@ class SpssFile:
     value_labels: dict[str, dict[float, str]] = field(default_factory=dict)
     measure: dict[str, str] = field(default_factory=dict)
     missing: dict[str, list[float]] = field(default_factory=dict)
+    formats: dict[str, str] = field(default_factory=dict)
 
 
 def _item_labels(item_id: str, instrument: str) -> tuple[str, dict[float, str]]:
@@ -122,6 +123,8 @@ def spss_file(scores: pd.DataFrame, responses: pd.DataFrame, sessions: pd.DataFr
         out.measure[item] = "ordinal"
     for name in frame.columns:
         if pd.api.types.is_numeric_dtype(frame[name]):
+            # whole numbers (positions, flags, codes, answers) print without decimals
+            out.formats[name] = "F8.2" if out.measure.get(name) == "scale" else "F8.0"
             frame[name] = frame[name].astype("float64").fillna(MISSING_CODE)
             out.missing[name] = [float(MISSING_CODE)]
             if name in instrument_of:

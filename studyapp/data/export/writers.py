@@ -42,7 +42,7 @@ def write_sav(path: Path, out_dir: Path) -> None:
     sav = spss.spss_file(read("scores_wide.csv"), read("responses_long.csv"), read("sessions.csv"))
     pyreadstat.write_sav(sav.frame, str(path), column_labels=sav.labels,
                          variable_value_labels=sav.value_labels, variable_measure=sav.measure,
-                         missing_ranges=sav.missing)
+                         missing_ranges=sav.missing, variable_format=sav.formats)
 
 
 SCRIPTS_DIR = Path(__file__).with_name("scripts")

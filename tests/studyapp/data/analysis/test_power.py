@@ -7,6 +7,7 @@ import pandas as pd
 import pytest
 from scipy import stats as sps
 
+from studyapp.data import power_input
 from studyapp.data.analysis import power, stats
 from studyapp.data.analysis.sample import analysed, in_scope
 from studyapp.data.analysis.synthetic import SyntheticDesign, make_synthetic_study
@@ -16,7 +17,7 @@ CONDITIONS = ("not_speaking", "speaking")
 
 
 def paper_design(participants: int) -> power.PowerDesign:
-    return power.paper_design(participants=participants, seed=1)
+    return power_input.paper_design(participants=participants, seed=1)
 
 
 def null_model(r: float = 0.3, exclusion_rate: float = 0.0) -> power.EffectModel:

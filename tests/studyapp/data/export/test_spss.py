@@ -56,6 +56,8 @@ def test_pspp_shows_scale_ordinal_and_nominal_measures(exported):
     assert variables["extraversion"]["Label"].startswith("BFI-10 Extraversion")
     assert variables["bfi10_1"]["Label"].startswith("bfi10_1: ")
     assert variables["extraversion"]["Missing Values"] == "-9"
+    assert variables["extraversion"]["Print Format"] == "F8.2"
+    assert variables["bfi10_1"]["Print Format"] == variables["excluded"]["Print Format"] == "F8.0"
 
 
 def test_value_labels_and_missing_values_are_declared(exported):
