@@ -24,20 +24,21 @@
   }
 
   // The power job's answer to "how many participants?": the smallest simulated N per Table 2 row.
-  function powerSummary(r) {
+  function powerSummary(r, box) {
     var rows = r.smallest_n_table2 || {};
-    var parts = Object.keys(rows).map(function (test) {
-      return test + ": " + (rows[test] === null ? "not reached" : rows[test]);
+    var list = document.createElement("ul");
+    Object.keys(rows).forEach(function (test) {
+      var li = document.createElement("li");
+      li.textContent = test + ": " + (rows[test] === null ? "not reached by the largest size" : rows[test]);
+      list.appendChild(li);
     });
-    if (!parts.length) { return ""; }
-    return "Smallest N per condition reaching " + Math.round((r.target || 0.8) * 100) + "% (effects: " +
-      r.source + ") — " + parts.join("; ") + ".";
+    box.replaceChildren("Smallest N per condition reaching " + Math.round((r.target || 0.8) * 100) +
+      "% (effects: " + r.source + "):", list);
   }
 
   function summary(job) {
     if (!job.done) { return ""; }
     if (job.kind === "pilot") { return pilotSummary(job.result || {}); }
-    if (job.kind === "power") { return powerSummary(job.result || {}); }
     return "";
   }
 
@@ -53,7 +54,9 @@
     text(box.querySelector("[data-job-message]"), Math.round((job.fraction || 0) * 100) + "% " + (job.message || ""));
     var err = box.querySelector("[data-job-error]");
     if (err) { err.hidden = !job.error; text(err, job.error || ""); }
-    text(box.querySelector("[data-job-summary]"), summary(job));
+    var summaryBox = box.querySelector("[data-job-summary]");
+    if (job.done && job.kind === "power" && summaryBox) { powerSummary(job.result || {}, summaryBox); }
+    else { text(summaryBox, summary(job)); }
     var list = box.querySelector("[data-job-files]");
     if (list && job.done) {
       list.replaceChildren();
@@ -71,7 +74,10 @@
         list.appendChild(item);
       });
     }
-    var view = box.querySelector("[data-job-view]");
+    // The power curve is an image: shown as one (a sandboxed frame is for the report's HTML).
+    var view = box.querySelector(job.kind === "power" ? "[data-job-image]" : "[data-job-view]");
+    var other = box.querySelector(job.kind === "power" ? "[data-job-view]" : "[data-job-image]");
+    if (other) { other.hidden = true; }
     if (view && job.done && job.view_url && view.dataset.src !== job.view_url) {
       view.dataset.src = job.view_url;
       view.src = job.view_url;
