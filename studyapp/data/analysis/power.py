@@ -64,6 +64,7 @@ SIMULATION_CHUNK = 250  # studies analysed at once: bounds memory at large N
 
 NO_DATA = ("no {source} sessions to estimate effects from: {detail}. Run the study (or a pilot "
            "with simulate_study) first, or use --effects paper.")
+NONE_COMPLETED = "none has been completed yet"
 MISSING_CELL = "condition {condition} has fewer than 2 analysed {pole} sessions"
 NO_CONDITIONS = "the study has no conditions with schedule rows"
 BAD_PARTICIPANTS = "participants per condition must be whole numbers >= 2, got {value!r}"
@@ -187,7 +188,7 @@ def estimate_effects(data: ReportInput, *, source: str, within_r: float | None =
     """Cells, r and the exclusion rate of a study's sessions (``data`` holds only those wanted)."""
     scope = in_scope(data)
     if scope.empty:
-        raise PowerError(NO_DATA.format(source=source, detail="the study has no completed sessions"))
+        raise PowerError(NO_DATA.format(source=source, detail=NONE_COMPLETED))
     sessions = analysed(scope)
     cells: dict[tuple[str, str], Cell] = {}
     for condition in ordered_conditions(sessions["condition"]):

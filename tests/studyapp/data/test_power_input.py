@@ -77,7 +77,7 @@ def test_bad_input_is_refused_in_words(paper_study):
     with pytest.raises(CommandError) as err:
         _run("paper", "--effects", "data", "--participants", "24", "--simulations", "5")
     assert str(err.value) == power.NO_DATA.format(source="collected (non-pilot)",
-                                                  detail="the study has no completed sessions")
+                                                  detail=power.NONE_COMPLETED)
     collect(paper_study, participants=2, pilots=1)
     with pytest.raises(CommandError, match="no pilot sessions to estimate effects from: condition"):
         _run("paper", "--effects", "pilot", "--participants", "24", "--simulations", "5")

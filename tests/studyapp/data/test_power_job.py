@@ -50,7 +50,7 @@ def test_data_effects_without_data_fail_the_job_with_the_reason(paper_study, res
         client.post(reverse("dashboard:power_start", args=["paper"]), {**FORM, "effects": "data"}, **FETCH)
     (failed,) = jobs.study_jobs(study=paper_study)
     assert failed.state == "FAILURE"
-    assert "no collected (non-pilot) sessions to estimate effects from" in failed.error
+    assert power.NO_DATA.format(source="collected (non-pilot)", detail=power.NONE_COMPLETED) in failed.error
 
 
 def test_wizards_cannot_start_a_power_analysis(paper_study, wizard, client, eager):

@@ -166,7 +166,7 @@ def test_no_sessions_to_estimate_from_is_a_clear_error():
         power.estimate_effects(type(data)(scores_wide=empty, responses_long=data.responses_long),
                                source="pilot")
     assert str(err.value) == power.NO_DATA.format(source="pilot",
-                                                  detail="the study has no completed sessions")
+                                                  detail=power.NONE_COMPLETED)
     with pytest.raises(power.PowerError) as err:
         power.estimate_effects(data, source="pilot")
     assert "fewer than 2 analysed" in str(err.value)
