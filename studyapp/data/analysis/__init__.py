@@ -10,7 +10,9 @@ No Django here: ``studyapp.data.report_input`` builds the input frames (schema i
 Modules: schema (input contract), poles, sample, stats (the only place tests run),
 tables (Tables 2–5), themes (Table 6), reliability, compute (all tables), figures,
 methods (prose), provenance (hash, versions), render_html, render_pdf, report, synthetic
-(a generated study in the paper's design). Its benchmark is ``studyapp.bench.report``.
+(a generated study in the paper's design), power (power of the report's tests by simulating
+whole studies; cited effects in paper_effects.toml) and power_output (its files and curve).
+Its benchmarks are ``studyapp.bench.report`` and ``studyapp.bench.power``.
 """
 
 from studyapp.data.analysis.compute import ReportTables, compute_tables
