@@ -19,6 +19,7 @@ from studyapp.infra.routing import (  # noqa: F401 - the names services use, re-
     HEALTH_CHECK,
     PRUNE_JOBS,
     RUN_PILOT,
+    RUN_POWER,
     RUN_SESSION,
 )
 

@@ -17,6 +17,7 @@ DROP_INACTIVE = "studyapp.drop_inactive"
 BUILD_REPORT = "studyapp.build_report"
 BUILD_EXPORT = "studyapp.build_export"
 RUN_PILOT = "studyapp.run_pilot"
+RUN_POWER = "studyapp.run_power"
 
 LIVE = "live"
 JOBS = "jobs"
@@ -29,6 +30,7 @@ TASK_QUEUES: dict[str, str] = {
     BUILD_EXPORT: JOBS,
     BUILD_REPORT: JOBS,
     RUN_PILOT: JOBS,
+    RUN_POWER: JOBS,
     CHECK_INTERRUPTED: MAINTENANCE,
     PRUNE_JOBS: MAINTENANCE,
     DROP_INACTIVE: MAINTENANCE,

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import hashlib
+import shutil
 import zipfile
 from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
@@ -12,12 +13,11 @@ from typing import Any
 import pandas as pd
 
 from studyapp.data.analysis.csv_cells import neutralise_row, restore_frame
-from studyapp.data.export import codebook
+from studyapp.data.export import codebook, spss
 from studyapp.data.export.rows import FILE_ROWS, ExportOptions
 from studyapp.models import Study
 
 Progress = Callable[[float, str], None]
-BOOL_LABELS = {0: "no", 1: "yes"}
 
 
 def write_csv(path: Path, columns: list[str], rows: Iterable[Mapping[str, Any]]) -> int:
@@ -32,45 +32,31 @@ def write_csv(path: Path, columns: list[str], rows: Iterable[Mapping[str, Any]])
     return n
 
 
-def _with_behaviour(frame: pd.DataFrame, behaviour_csv: Path | None) -> tuple[pd.DataFrame, list[codebook.Column]]:
-    """scores_wide plus each session's behaviour measures (the manipulation check beside the ratings)."""
-    keys = ["participant", "session_index"]
-    extra = [c for c in codebook.FILES["behaviour.csv"] if c.name not in codebook.columns("scores_wide.csv")]
-    if behaviour_csv is None or not behaviour_csv.exists():
-        return frame, []
-    behaviour = pd.read_csv(behaviour_csv, dtype={"participant": str, "style_tags": str, "embodiment": str,
-                                                  "pole_rule": str, "memory_persistence": str},
-                            keep_default_na=False)
-    merged = frame.merge(behaviour[keys + [c.name for c in extra]], on=keys, how="left")
-    for c in extra:
-        if c.type == "string":
-            merged[c.name] = merged[c.name].fillna("").astype(str)
-    return merged, extra
-
-
-def write_sav(path: Path, scores_csv: Path, behaviour_csv: Path | None = None) -> None:
-    """scores_wide (with the sessions' behaviour measures when given) as SPSS, with variable labels
-    (from the codebook) and value labels."""
+def write_sav(path: Path, out_dir: Path) -> None:
+    """data.sav from the exported scores_wide, responses_long, sessions (and behaviour) CSVs, with the SPSS
+    dictionary of ``export.spss`` (measures, value labels, missing values, variable labels)."""
     import pyreadstat
 
-    frame = pd.read_csv(scores_csv, dtype={"participant": str, "open_text": str, "exclusion_reason": str,
-                                           "personality": str, "condition": str}, keep_default_na=False)
-    frame, extra = _with_behaviour(frame, behaviour_csv)
-    cols = [*codebook.FILES["scores_wide.csv"], *extra]
-    frame = restore_frame(frame)  # SPSS gets the text as stored, not as neutralised for spreadsheets
-    for name in ("pilot", "excluded", "speed_flag", "attention_ok"):
-        frame[name] = frame[name].map({"True": 1, "False": 0, True: 1, False: 0, "": None}).astype("Float64")
-    numeric = [c.name for c in cols if c.type in ("float", "integer")]
-    for name in numeric:
-        frame[name] = pd.to_numeric(frame[name].replace("", None), errors="coerce")
-    conditions = sorted(frame["condition"].unique()) if len(frame) else []
-    frame["condition_code"] = frame["condition"].map({c: i + 1 for i, c in enumerate(conditions)}).astype("Float64")
-    labels = {c.name: c.meaning[:250] for c in cols}
-    labels["condition_code"] = "Condition as a number (see value labels)"
-    value_labels = {n: BOOL_LABELS for n in ("pilot", "excluded", "speed_flag", "attention_ok")}
-    value_labels["condition_code"] = {i + 1: c for i, c in enumerate(conditions)}
-    frame = frame.astype({c: "float64" for c in frame.columns if str(frame[c].dtype) == "Float64"})
-    pyreadstat.write_sav(frame, str(path), column_labels=labels, variable_value_labels=value_labels)
+    def read(name: str) -> pd.DataFrame:  # the text as stored, not as neutralised for spreadsheets
+        return restore_frame(pd.read_csv(out_dir / name, dtype=str, keep_default_na=False))
+
+    behaviour = read("behaviour.csv") if (out_dir / "behaviour.csv").exists() else None
+    sav = spss.spss_file(read("scores_wide.csv"), read("responses_long.csv"), read("sessions.csv"), behaviour)
+    pyreadstat.write_sav(sav.frame, str(path), column_labels=sav.labels,
+                         variable_value_labels=sav.value_labels, variable_measure=sav.measure,
+                         missing_ranges=sav.missing, variable_format=sav.formats)
+
+
+SCRIPTS_DIR = Path(__file__).with_name("scripts")
+SCRIPTS: tuple[str, ...] = ("analysis.R", "analysis.sps")
+
+
+def write_scripts(out_dir: Path) -> list[Path]:
+    """The R and SPSS scripts that recompute the report's tables from the export folder alone."""
+    paths = [out_dir / name for name in SCRIPTS]
+    for path in paths:
+        shutil.copyfile(SCRIPTS_DIR / path.name, path)
+    return paths
 
 
 def export_study(*, study: Study, out_dir: Path, options: ExportOptions, progress: Progress | None = None
@@ -89,7 +75,8 @@ def export_study(*, study: Study, out_dir: Path, options: ExportOptions, progres
                                        codebook.codebook_rows())
     if progress:
         progress((steps - 1) / steps, "writing data.sav")
-    write_sav(out_dir / "data.sav", out_dir / "scores_wide.csv", out_dir / "behaviour.csv")
+    write_sav(out_dir / "data.sav", out_dir)
+    write_scripts(out_dir)
     if progress:
         progress(1.0, "done")
     return counts

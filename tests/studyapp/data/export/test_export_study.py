@@ -146,7 +146,9 @@ def test_spss_file_carries_each_sessions_behaviour_beside_its_ratings(tmp_path):
         "peak_speed": 0.31, "straightness": 1.19, "style_tags": "Rude:2"}
     pd.DataFrame([scores]).to_csv(tmp_path / "scores_wide.csv", index=False)
     pd.DataFrame([behaviour]).to_csv(tmp_path / "behaviour.csv", index=False)
-    write_sav(tmp_path / "data.sav", tmp_path / "scores_wide.csv", tmp_path / "behaviour.csv")
+    for name in ("responses_long.csv", "sessions.csv"):
+        pd.DataFrame(columns=codebook.columns(name)).to_csv(tmp_path / name, index=False)
+    write_sav(tmp_path / "data.sav", tmp_path)
     frame, _ = pyreadstat.read_sav(str(tmp_path / "data.sav"))
     row = frame.iloc[0]
     assert row.extraversion == 4.5 and row.peak_speed == pytest.approx(0.31) and row.n_actions == 12
