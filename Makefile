@@ -16,7 +16,7 @@ setup: $(STAMP) $(SYSSTAMP)
 # Python dependencies: pinned in pyproject.toml; reinstalled only when it (or this file) changes.
 $(STAMP): pyproject.toml Makefile
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	@mkdir -p var
+	@mkdir -p -m 700 var
 	@$(PY) -c "import tomllib; d=tomllib.load(open('pyproject.toml','rb'))['project']; print('\n'.join(d['dependencies']+d['optional-dependencies']['dev']))" > $(VENV)/requirements.txt
 	@echo "Installing Python dependencies (first time: a few minutes)…"
 	@$(PY) -m pip install -q --disable-pip-version-check -r $(VENV)/requirements.txt 2>&1 | grep -v "^WARNING: Location" || true
