@@ -4,6 +4,10 @@ A read of stored rows only. Each chain is walked in order: a gap in the numberin
 entry; an entry whose stored hash is not the hash of its content and its predecessor's hash was
 edited (or forged); an entry past the chain head's length was appended outside ``audit_record``;
 a head longer than the entries means entries were deleted from the end.
+
+Tamper-evident, not tamper-proof: someone with write access who drops the triggers and rewrites
+every later entry and the head hides an edit, unless the head hash was noted somewhere else
+(``audit_verify`` prints it for that).
 """
 
 from __future__ import annotations
@@ -31,6 +35,7 @@ class ChainCheck:
     chain: str
     entries: int
     problem: str = ""
+    head_hash: str = ""
 
     @property
     def ok(self) -> bool:
@@ -71,7 +76,8 @@ def chain_check(key: str) -> ChainCheck:
     """Walk one chain from its first entry and report the first break."""
     entries = list(AuditEntry.objects.filter(chain=key).order_by("seq"))
     head = AuditChain.objects.filter(key=key).first()
-    return ChainCheck(chain=key, entries=len(entries), problem=_first_break(key, entries, head))
+    return ChainCheck(chain=key, entries=len(entries), problem=_first_break(key, entries, head),
+                      head_hash=head.head_hash if head is not None else "")
 
 
 def audit_verify(*, study: Study | None = None) -> list[ChainCheck]:

@@ -26,7 +26,7 @@ class Command(BaseCommand):
             raise CommandError(exc.message) from exc
         checks = audit_verify(study=obj)
         for check in checks:
-            verdict = "ok" if check.ok else check.problem
+            verdict = f"ok (head {check.head_hash})" if check.ok else check.problem
             self.stdout.write(f"{check.chain}: {check.entries} entries, {verdict}")
         broken = [c for c in checks if not c.ok]
         if broken:

@@ -125,3 +125,10 @@ def test_the_command_on_a_tampered_copy_of_the_database_exits_non_zero(tmp_path)
     assert bad.returncode != 0
     assert "entry #1 of study:1" in bad.stdout and "was edited" in bad.stdout
     assert "tampered" in bad.stderr
+
+
+def test_the_command_prints_each_head_hash_to_anchor_the_log(paper_study, log, capsys):
+    call_command("audit_verify", paper_study.slug)
+    head = AuditChain.objects.get(key=chain_key(paper_study.pk)).head_hash
+    assert capsys.readouterr().out.strip() == f"{chain_key(paper_study.pk)}: 5 entries, ok (head {head})"
+    assert head == log[-1].entry_hash
