@@ -37,18 +37,15 @@ def test_a_new_var_dir_is_private(tmp_path, open_umask):
 def test_stack_children_and_their_logs_are_private(tmp_path, open_umask):
     """What Redis, a worker or daphne would write (a child of the stack) and the log the stack opens."""
     stack = Stack(env={**os.environ, "PERSONALAB_VAR_DIR": str(tmp_path / "var")})
-    child = stack._spawn("probe", [sys.executable, "-c", "import os; open('probe.out', 'w').write('x'); "
-                                   "os.makedirs('probe.dir'); print('done')"])
+    var = tmp_path / "var"
+    child = stack._spawn("probe", [sys.executable, "-c", "import os; v = os.environ['PERSONALAB_VAR_DIR']; "
+                                   "open(v + '/probe.out', 'w').write('x'); os.makedirs(v + '/probe.dir'); "
+                                   "print('done')"])
     child.wait(timeout=60)
     stack.stop()
     assert _mode(stack.log_dir / "probe.log") == 0o600 and _mode(stack.log_dir) == 0o700
     assert (stack.log_dir / "probe.log").read_text().strip() == "done"
-    made = ROOT / "probe.out"
-    try:
-        assert _mode(made) == 0o600 and _mode(ROOT / "probe.dir") == 0o700
-    finally:
-        made.unlink()
-        (ROOT / "probe.dir").rmdir()
+    assert _mode(var / "probe.out") == 0o600 and _mode(var / "probe.dir") == 0o700
 
 
 def test_manage_py_creates_database_keys_and_exports_private(tmp_path, open_umask):
