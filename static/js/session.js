@@ -1,7 +1,9 @@
 // The participant's live game: 3D view, clickable board on their turn, the robot's voice and sounds.
 // One websocket (/ws/p/<token>/session/) carries stored events in and clicks, frames and acks out.
 // Reconnecting asks for every event after the last seen seq, so nothing is lost; speech is only
-// spoken for live events, never for replayed ones. No external libraries.
+// spoken for live events, never for replayed ones. The server sends only what a person at the table
+// perceives (studyapp/live/projection.py): turns, the board, speech, sounds, reminders, the status.
+// No external libraries.
 (function () {
   "use strict";
   const root = document.getElementById("live-session");
@@ -126,7 +128,7 @@
         break;
       case "turn": state.turn = p.turn; state.humanTurnOpen = p.turn === "human"; setBoard(p.board); break;
       case "human_move": setBoard(p.board); state.turn = "robot"; state.humanTurnOpen = false; renderBoard(); break;
-      case "perception": setBoard(p.board); break;
+      case "board": setBoard(p.board); break;
       case "speech": speak(p, ev.seq); break;
       case "sound": chime(p); break;
       case "reminder": if (!state.replaying) banner(T.reminder, "info"); break;

@@ -6,7 +6,7 @@ pilot participants at the session step; ``run_bots`` (plain websockets from outs
 optionally answer the questionnaire over HTTP with what each bot perceived (``answer_over_http``,
 the same pages and autosaves as ``studyapp.bench.load.participant_flow``); ``verify``
 (Django again) reads back what was stored. ``check`` compares the two sides: every session over,
-events 1..n with no gap or duplicate, the browser saw exactly the stored events, and each move the
+events 1..n with no gap or duplicate, the browser saw exactly its projection of the stored events, and each move the
 server acknowledged is stored once as a ``human_move``.
 
 Pilot participants, because ``bot_state`` (the bot's emotion and attention) is accepted only from
@@ -62,6 +62,7 @@ def verify() -> dict[str, dict[str, Any]]:
 
     django.setup()
     from questionnaires.models import Answer, Response
+    from studyapp.live.projection import participant_event
     from studyapp.models import Session, SessionEvent
 
     out: dict[str, dict[str, Any]] = {}
@@ -74,6 +75,7 @@ def verify() -> dict[str, dict[str, Any]]:
             "duplicate_answers": len(answers) - len(set(answers)),
             "status": s.status,
             "seqs": [seq for seq, _, _ in rows],
+            "visible_seqs": [seq for seq, k, p in rows if participant_event({"seq": seq, "kind": k, "payload": p})],
             "human_moves": [p["cell"] for _, k, p in rows if k == "human_move"],
             "human_turns": sum(1 for _, k, p in rows if k == "turn" and p.get("turn") == "human"),
             "end_valid": [p["valid"] for _, k, p in rows if k == "end"],
@@ -172,9 +174,10 @@ def check(result: LiveLoadResult, stored: dict[str, dict[str, Any]], *, question
         seqs = db["seqs"]
         if seqs != list(range(1, len(seqs) + 1)):
             problems.append(ERR_SEQ.format(who=who, n=len(seqs)))
-        game = [s for s in seqs if s <= max(run.events, default=0)]
-        if sorted(run.events) != game or len(game) < len(seqs) - 2:  # the questionnaire adds ≤ 1 status event
-            problems.append(ERR_SEEN.format(who=who, seen=len(run.events), stored=len(seqs)))
+        visible = db["visible_seqs"]  # the participant's projection of the stored events
+        game = [s for s in visible if s <= max(run.events, default=0)]
+        if sorted(run.events) != game or len(game) < len(visible) - 2:  # the questionnaire adds ≤ 1 status event
+            problems.append(ERR_SEEN.format(who=who, seen=len(run.events), stored=len(visible)))
         if run.moves_accepted != db["human_moves"]:
             problems.append(ERR_MOVES.format(who=who, acked=run.moves_accepted, stored=db["human_moves"]))
         if db["human_turns"] != len(db["human_moves"]):

@@ -7,6 +7,10 @@ tests), send ``move``, take ``ack`` or a ``move_refused`` notice (it misclicks a
 purpose now and then, and its colour-rule errors are accepted and corrected by the robot), tell the
 robot its emotion and attention (``bot_state``, pilot participants only) when a robot action
 changed them, and after a dropped connection reconnect and ``sync`` from the last seq it holds.
+The participant websocket is blinded (``live.projection``): it carries no ``action`` or
+``sentence`` events, so through it the bot perceives turns, the board and speech only, and its
+mood and impression stay where they started (the in-process pilot still perceives the robot's
+motions); a test double may still feed those kinds.
 
 So a load test exercises daphne, the consumer, Redis, the Celery worker and the database exactly
 as browsers do. Latency of a live event = receive wall time − the envelope's ``sent`` (wall time

@@ -13,6 +13,7 @@ from studyapp.journey.selectors import participant_by_token
 from studyapp.live import bus as events_bus
 from studyapp.live import inputs as live_inputs
 from studyapp.live import lifecycle as live_services
+from studyapp.live import projection
 from studyapp.live import selectors as live_selectors
 from studyapp.models import Session
 
@@ -53,6 +54,14 @@ class _LiveBase(AsyncJsonWebsocketConsumer):
 
     session_id: int | None = None
 
+    def _event_view(self, envelope: dict[str, Any]) -> dict[str, Any] | None:
+        """What this listener may see of a stored event (experimenters: all of it)."""
+        return envelope
+
+    def _notice_view(self, notice: dict[str, Any]) -> dict[str, Any] | None:
+        """What this listener may see of a transient notice."""
+        return {"type": "notice", **notice}
+
     async def _join(self, session_id: int) -> None:
         self.session_id = session_id
         self.group = events_bus.session_group(session_id)
@@ -70,16 +79,20 @@ class _LiveBase(AsyncJsonWebsocketConsumer):
         events = await database_sync_to_async(live_selectors.events_since)(session_id=self.session_id,
                                                                           after_seq=after)
         for event in events:
-            await self.send_json(event)
+            await self._send_view(self._event_view(event))
         await self.send_json({"type": "synced", "last_seq": events[-1]["seq"] if events else after})
+
+    async def _send_view(self, view: dict[str, Any] | None) -> None:
+        if view is not None:
+            await self.send_json(view)
 
     async def session_event(self, message: dict[str, Any]) -> None:
         """A stored event from the worker or a service."""
-        await self.send_json(message["event"])
+        await self._send_view(self._event_view(message["event"]))
 
     async def session_notice(self, message: dict[str, Any]) -> None:
         """A transient notice (a refused click, …)."""
-        await self.send_json({"type": "notice", **message["notice"]})
+        await self._send_view(self._notice_view(message["notice"]))
 
     async def _error(self, message: str) -> None:
         await self.send_json({"type": "error", "message": message})
@@ -89,8 +102,15 @@ class ParticipantSessionConsumer(_LiveBase):
     """The participant's game: events in; start, clicks, webcam frames and acks out.
 
     The secret link is the credential (as for every participant page). Frames are passed on in
-    memory to the worker and never stored.
+    memory to the worker and never stored. Blinding: live events, their replay, notices and the
+    greeting all pass through ``live.projection`` (only what a person at the table perceives).
     """
+
+    def _event_view(self, envelope: dict[str, Any]) -> dict[str, Any] | None:
+        return projection.participant_event(envelope)
+
+    def _notice_view(self, notice: dict[str, Any]) -> dict[str, Any] | None:
+        return projection.participant_notice(notice)
 
     async def connect(self) -> None:
         """Accept only a known link with a game to play."""
@@ -107,8 +127,8 @@ class ParticipantSessionConsumer(_LiveBase):
             return
         await self._join(session.pk)
         await self.accept()
-        summary = await database_sync_to_async(live_selectors.session_summary)(session=session, with_identity=False)
-        await self.send_json({"type": "hello", "session": summary.to_dict()})
+        summary = await database_sync_to_async(live_selectors.session_summary)(session=session)
+        await self.send_json({"type": "hello", "session": projection.participant_summary(summary.to_dict())})
 
     async def receive_json(self, content: Any, **kwargs: Any) -> None:
         """Dispatch one browser message to the service that handles it."""

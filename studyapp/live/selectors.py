@@ -69,17 +69,15 @@ class SessionSummary:
         return dict(self.__dict__)
 
 
-def session_summary(*, session: Session, with_identity: bool = True) -> SessionSummary:
-    """A summary; ``with_identity=False`` leaves out what a participant must not see
-    (the personality label would tell them the manipulation)."""
+def session_summary(*, session: Session) -> SessionSummary:
+    """The experimenters' summary (a participant gets ``live.projection.participant_summary`` of it)."""
     participant = session.participant
     last = SessionEvent.objects.filter(session=session).order_by("-seq").values_list("seq", flat=True).first()
     return SessionSummary(
         session_id=session.pk, index=session.index, status=session.status, reason=session.status_reason,
         attempt=session.attempt, verbal=participant.condition.verbal, language=participant.study.language,
         webcam=participant.study.webcam,
-        personality=session.personality.label if with_identity else "",
-        participant=participant.code if with_identity else "", last_seq=last or 0,
+        personality=session.personality.label, participant=participant.code, last_seq=last or 0,
     )
 
 

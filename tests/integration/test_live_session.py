@@ -19,7 +19,7 @@ import httpx
 import pytest
 import websockets
 
-from tests.stacks import LiveStack, private_stack
+from tests.stacks import LiveStack, module_stack
 
 pytestmark = pytest.mark.integration
 
@@ -28,19 +28,10 @@ GAME_TIMEOUT_S = 240
 
 @pytest.fixture(scope="module")
 def live(tmp_path_factory) -> Iterator[LiveStack]:
-    var = tmp_path_factory.mktemp("livevar")
-    old = os.environ.get("PERSONALAB_VAR_DIR")
-    os.environ["PERSONALAB_VAR_DIR"] = str(var)
-    try:
-        with private_stack(var, beat=True, env={
-                "PERSONALAB_EMBODIMENT": "text", "PERSONALAB_HEARTBEAT_S": "1", "PERSONALAB_STALE_S": "4",
-                "PERSONALAB_VIEWER": "1"}) as stack:
-            yield stack
-    finally:
-        if old is None:
-            os.environ.pop("PERSONALAB_VAR_DIR", None)
-        else:
-            os.environ["PERSONALAB_VAR_DIR"] = old
+    with module_stack(tmp_path_factory.mktemp("livevar"), beat=True, env={
+            "PERSONALAB_EMBODIMENT": "text", "PERSONALAB_HEARTBEAT_S": "1", "PERSONALAB_STALE_S": "4",
+            "PERSONALAB_VIEWER": "1"}) as stack:
+        yield stack
 
 
 ENROLL = """
@@ -77,6 +68,14 @@ def stored(live: LiveStack, session_id: int) -> dict:
     return live.py(EVENTS.format(sid=session_id))
 
 
+def visible_seqs(events: list) -> list[int]:
+    """The stored events' seqs a participant receives (the blinding projection keeps them)."""
+    from studyapp.live.projection import participant_event
+
+    return [seq for seq, attempt, kind, payload in events
+            if participant_event({"seq": seq, "attempt": attempt, "t": 0.0, "kind": kind, "payload": payload})]
+
+
 def legal_cell(board: str) -> int:
     from cognition.game import GamePlayer, parse_board
 
@@ -104,8 +103,8 @@ async def play(live: LiveStack, token: str, *, start: bool = True, stop_after_tu
     ws = await websockets.connect(url, additional_headers=headers)
     try:
         hello = await _recv(ws)
-        assert hello["type"] == "hello" and "personality" in hello["session"]
-        assert hello["session"]["personality"] == ""  # the manipulation is never shown to the participant
+        assert hello["type"] == "hello" and "status" in hello["session"]
+        assert "personality" not in hello["session"]  # the manipulation is never shown to the participant
         await ws.send(json.dumps({"type": "sync", "last_seq": 0}))
         if start:
             await ws.send(json.dumps({"type": "start"}))
@@ -158,8 +157,8 @@ def test_whole_session_through_the_participant_websocket(live):
         assert kind in stored_kinds, (kind, stored_kinds)
     seqs = [s for s, _, _, _ in data["events"]]
     assert seqs == list(range(1, len(seqs) + 1))
-    # what the browser saw is exactly what is stored (the drop lost nothing)
-    assert [e["seq"] for e in seen["events"]] == seqs
+    # what the browser saw is exactly the participant's view of what is stored (the drop lost nothing)
+    assert [e["seq"] for e in seen["events"]] == visible_seqs(data["events"])
     end = [p for _, _, k, p in data["events"] if k == "end"][-1]
     assert end["valid"] is True
     if who["verbal"]:

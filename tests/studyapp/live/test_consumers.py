@@ -10,7 +10,7 @@ from asgiref.sync import sync_to_async
 from channels.routing import URLRouter
 from channels.testing import WebsocketCommunicator
 
-from studyapp.live import consumers, record
+from studyapp.live import consumers, projection, record
 from studyapp.live import inputs as live_inputs
 from studyapp.live import lifecycle as live_services
 from studyapp.live import state as live_state
@@ -61,7 +61,7 @@ async def test_participant_hello_hides_the_personality_and_refuses_early_clicks(
     assert connected
     hello = await comm.receive_json_from()
     assert hello["type"] == "hello" and hello["session"]["status"] == "scheduled"
-    assert hello["session"]["personality"] == "" and hello["session"]["participant"] == ""
+    assert set(hello["session"]) == set(projection.SUMMARY_FIELDS)  # no personality, code, condition, reason
     await comm.send_json_to({"type": "move", "cell": 4})
     reply = await comm.receive_json_from()
     assert reply == {"type": "notice", "kind": "move_refused", "cell": 4, "message": live_inputs.MOVE_NOT_RUNNING}
