@@ -9,10 +9,15 @@ from studyapp.live import consumers
 
 
 def http_routes(django_app: object) -> object:
-    """HTTP goes to Django, except the 3D viewer proxy, which answers before Django does."""
+    """HTTP goes to Django, except the 3D viewer proxy, which answers before Django does (the
+    experimenters' route through Channels' session and auth middleware, so it knows the user)."""
+    from channels.auth import AuthMiddlewareStack
+
     from studyapp.live.viewer_proxy import viewer_proxy
 
-    return URLRouter([re_path(r"^p/[^/]+/viewer", viewer_proxy), re_path(r"", django_app)])
+    return URLRouter([re_path(r"^p/[^/]+/viewer", viewer_proxy),
+                      re_path(r"^dashboard/sessions/[0-9]+/viewer", AuthMiddlewareStack(viewer_proxy)),
+                      re_path(r"", django_app)])
 
 
 def _viewer_ws() -> object:
@@ -27,4 +32,5 @@ websocket_urlpatterns = [
     path("ws/monitor/", consumers.MonitorOverviewConsumer.as_asgi()),
     path("ws/monitor/<int:session_id>/", consumers.MonitorSessionConsumer.as_asgi()),
     re_path(r"^p/[^/]+/viewer(/|$)", _viewer_ws()),  # the viser client drops the trailing slash
+    re_path(r"^dashboard/sessions/[0-9]+/viewer(/|$)", _viewer_ws()),  # experimenters (auth by the stack)
 ]

@@ -283,3 +283,11 @@ def participant_enroll(
     audit_record(actor=actor, study=study, action="participant_enroll", target=code,
                  details={"condition": row.condition.key, "row": row.index, "pilot": pilot})
     return participant
+
+
+@transaction.atomic
+def participant_link_reveal(*, participant: Participant, actor: Any) -> str:
+    """A researcher asks to see a participant's secret link again: recorded in the audit log
+    (who, when, which code), because anyone holding the link can take part in that name."""
+    audit_record(actor=actor, study=participant.study, action="participant_link_reveal", target=participant.code)
+    return participant.token

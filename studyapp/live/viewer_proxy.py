@@ -1,9 +1,15 @@
-"""The 3D viewer behind the participant's link: an ASGI proxy to the session's viser server.
+"""The 3D viewer of a running session: an ASGI proxy to the session's viser server.
 
 viser has no authentication and listens in the worker (on 127.0.0.1 unless the lab runs workers on
-other machines: ``services_config.viewer_address``); the browser reaches it only as
-``/p/<token>/viewer/…`` (HTTP for the client files, a websocket for the scene) and only after
-the token is checked: an unknown token gets 403, a participant without a running session 404.
+other machines: ``services_config.viewer_address``); browsers reach it only through this proxy,
+after a check, by one of two routes:
+
+- the participant: ``/p/<token>/viewer/…`` (HTTP for the client files, a websocket for the scene);
+  an unknown token gets 403, a participant without a running session 404;
+- experimenters: ``/dashboard/sessions/<id>/viewer/…``, for a logged-in user with an experimenter
+  role (the request passes Channels' session and auth middleware first); anyone else gets 403,
+  a session that is not running 404. So the monitor never needs the participant's token.
+
 The websocket's ``viser-v<version>`` subprotocol is passed through, so the pinned viser client
 and server still check each other's version.
 """
@@ -21,7 +27,9 @@ if TYPE_CHECKING:
     from websockets.asyncio.client import ClientConnection
 
 PATH_RE = re.compile(r"^/p/(?P<token>[A-Za-z0-9_\-]{1,128})/viewer(?P<rest>/.*)?$")
+EXPERIMENTER_PATH_RE = re.compile(r"^/dashboard/sessions/(?P<session>[0-9]{1,12})/viewer(?P<rest>/.*)?$")
 FORBIDDEN = b"This viewer belongs to another participant link."
+FORBIDDEN_EXPERIMENTER = b"Please log in with an experimenter role to watch this session."
 NOT_RUNNING = b"The robot's 3D view is not running right now."
 UPSTREAM_DOWN = b"The robot's 3D view is starting or has stopped; please reload in a moment."
 HOP_HEADERS = frozenset({b"connection", b"keep-alive", b"transfer-encoding", b"upgrade", b"host",
@@ -36,19 +44,34 @@ Send = Any
 Upstream = tuple[str, int]
 
 
+def _running_viewer(sessions: Any) -> Upstream | None:
+    """(host, port) of the viewer of the first running or paused session among ``sessions``."""
+    from studyapp.live import state as live_state
+    from studyapp.models import Session
+
+    session = sessions.filter(status__in=(Session.Status.RUNNING, Session.Status.PAUSED)).order_by(
+        "index").only("id").first()
+    return None if session is None else live_state.viewer(session.pk)
+
+
 def _lookup(token: str) -> tuple[bool, Upstream | None]:
     """(token known, (host, port) of its running session's viewer or None)."""
-    from studyapp.live import state as live_state
     from studyapp.models import Participant, Session
 
     participant = Participant.objects.filter(token=token).only("id").first()
     if participant is None:
         return False, None
-    session = Session.objects.filter(participant=participant, status__in=(
-        Session.Status.RUNNING, Session.Status.PAUSED)).order_by("index").only("id").first()
-    if session is None:
-        return True, None
-    return True, live_state.viewer(session.pk)
+    return True, _running_viewer(Session.objects.filter(participant=participant))
+
+
+def _lookup_experimenter(user: Any, session_id: int) -> tuple[bool, Upstream | None]:
+    """(user may watch sessions, (host, port) of that session's viewer if it runs, else None)."""
+    from studyapp import roles
+    from studyapp.models import Session
+
+    if user is None or not roles.can_watch(user):
+        return False, None
+    return True, _running_viewer(Session.objects.filter(pk=session_id))
 
 
 def _netloc(upstream: Upstream) -> str:
@@ -61,22 +84,40 @@ async def resolve(token: str) -> tuple[bool, Upstream | None]:
     return await sync_to_async(_lookup, thread_sensitive=False)(token)
 
 
+async def resolve_experimenter(user: Any, session_id: int) -> tuple[bool, Upstream | None]:
+    """Async wrapper of the experimenter's check (roles and session in the database, port in Redis)."""
+    return await sync_to_async(_lookup_experimenter, thread_sensitive=False)(user, session_id)
+
+
 class ViewerProxy:
     """ASGI app for both protocols; mount it before Django (HTTP) and in the websocket routes."""
 
     def __init__(self) -> None:
         self._client: httpx.AsyncClient | None = None
+        self._client_loop: asyncio.AbstractEventLoop | None = None
+
+    def _http_client(self) -> httpx.AsyncClient:
+        """One pooled client per event loop (its connections belong to the loop that opened them)."""
+        loop = asyncio.get_running_loop()
+        if self._client is None or self._client_loop is not loop:
+            self._client, self._client_loop = httpx.AsyncClient(timeout=UPSTREAM_TIMEOUT_S), loop
+        return self._client
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        match = PATH_RE.match(scope.get("path", ""))
-        if match is None:
+        path = scope.get("path", "")
+        participant, experimenter = PATH_RE.match(path), EXPERIMENTER_PATH_RE.match(path)
+        if participant is not None:
+            rest, refusal = participant.group("rest"), FORBIDDEN
+            known, where = await resolve(participant.group("token"))
+        elif experimenter is not None:
+            rest, refusal = experimenter.group("rest"), FORBIDDEN_EXPERIMENTER
+            known, where = await resolve_experimenter(scope.get("user"), int(experimenter.group("session")))
+        else:
             await self._http_reply(send, 404, b"Not found") if scope["type"] == "http" else \
                 await send({"type": "websocket.close", "code": 4404})
             return
-        token, rest = match.group("token"), match.group("rest")
-        known, where = await resolve(token)
         if scope["type"] == "http":
-            await self._http(scope, receive, send, known=known, where=where, rest=rest)
+            await self._http(scope, receive, send, known=known, where=where, rest=rest, refusal=refusal)
         elif scope["type"] == "websocket":
             await self._websocket(scope, receive, send, known=known, where=where)
 
@@ -90,13 +131,13 @@ class ViewerProxy:
         await send({"type": "http.response.body", "body": body})
 
     async def _http(self, scope: Scope, receive: Receive, send: Send, *, known: bool, where: Upstream | None,
-                    rest: str | None) -> None:
+                    rest: str | None, refusal: bytes = FORBIDDEN) -> None:
         while True:  # drain the request body (viser is GET-only)
             message = await receive()
             if message["type"] != "http.request" or not message.get("more_body"):
                 break
         if not known:
-            await self._http_reply(send, 403, FORBIDDEN)
+            await self._http_reply(send, 403, refusal)
             return
         if rest is None:  # the client loads its files relative to the directory
             location = (scope["path"] + "/").encode()
@@ -113,11 +154,10 @@ class ViewerProxy:
         url = f"http://{_netloc(where)}{rest}" + (f"?{query}" if query else "")
         headers = {k.decode("latin-1"): v.decode("latin-1") for k, v in scope.get("headers", [])
                    if k.lower() in (b"accept", b"accept-encoding", b"if-none-match", b"if-modified-since")}
-        if self._client is None:
-            self._client = httpx.AsyncClient(timeout=UPSTREAM_TIMEOUT_S)
+        client = self._http_client()
         try:
-            request = self._client.build_request("GET", url, headers=headers)
-            upstream = await self._client.send(request, stream=True)
+            request = client.build_request("GET", url, headers=headers)
+            upstream = await client.send(request, stream=True)
             try:
                 raw_body = b"".join([chunk async for chunk in upstream.aiter_raw()])  # still gzip: pass through
             finally:

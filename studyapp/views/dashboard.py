@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from django.contrib import messages
-from django.http import HttpRequest, HttpResponse, HttpResponseNotAllowed
+from django.http import Http404, HttpRequest, HttpResponse, HttpResponseNotAllowed
 from django.shortcuts import redirect, render
 from django.urls import reverse
 from django.views.decorators.http import require_POST
@@ -96,19 +96,28 @@ def study_status(request: HttpRequest, slug: str) -> HttpResponse:
 
 @roles.role_required(roles.can_watch)
 def participant_list(request: HttpRequest, slug: str) -> HttpResponse:
-    """Each participant's schedule, status and (for those who run sessions) link."""
+    """Each participant's schedule and status; no links (a researcher reveals one on purpose)."""
     study = study_or_404(slug)
-    show_links = roles.can_run(request.user)
     flags = q_selectors.participant_flags(study=study)
-    participants = [
-        (p, participant_link(request, p.token) if show_links else None, flags.get(p.pk))
-        for p in selectors.participant_list(study=study)
-    ]
+    participants = [(p, flags.get(p.pk)) for p in selectors.participant_list(study=study)]
     return render(
         request,
         "studyapp/participant_list.html",
         {"study": study, "participants": participants, "can_design": roles.can_design(request.user)},
     )
+
+
+@require_POST
+@roles.role_required(roles.can_design)
+def participant_link_reveal(request: HttpRequest, slug: str, code: str) -> HttpResponse:
+    """Show one participant's secret link again (researchers only; audited)."""
+    study = study_or_404(slug)
+    participant = study.participants.filter(code=code).first()
+    if participant is None:
+        raise Http404(f"No participant {code!r} in this study.")
+    token = services.participant_link_reveal(participant=participant, actor=request.user)
+    return render(request, "studyapp/participant_link.html",
+                  {"study": study, "participant": participant, "link": participant_link(request, token)})
 
 
 @roles.role_required(roles.can_design)

@@ -3,7 +3,9 @@
 Pages only render what the selectors read; everything live (event log, comfort plot, board,
 plan, controls) arrives over the monitor websockets and is drawn by static/js/monitor.js.
 Observers see the monitor; only researchers and wizards get the controls (the consumer checks
-again, so a hand-made message from an observer is refused too).
+again, so a hand-made message from an observer is refused too). The 3D view comes through the
+experimenters' own viewer route (``live.viewer_proxy``), so no page here carries a participant's
+token.
 """
 
 from __future__ import annotations
@@ -32,5 +34,5 @@ def monitor_session(request: HttpRequest, session_id: int) -> HttpResponse:
         raise Http404
     return render(request, "studyapp/monitor_session.html", {
         "session": session, "can_act": roles.can_run(request.user), "emotions": EMOTIONS,
-        "attentions": ATTENTIONS, "participant_token": session.participant.token,
+        "attentions": ATTENTIONS,
     })

@@ -36,7 +36,10 @@ def _participant(study: Study, code: str) -> Participant:
 
 @roles.role_required(roles.can_watch)
 def participant_detail(request: HttpRequest, slug: str, code: str) -> HttpResponse:
-    """Per session: questionnaire status, answers in shown order, scores, flags, exclusion."""
+    """Per session: questionnaire status, answers in shown order, scores, flags, exclusion.
+
+    Demographics and the answers themselves are researchers' data: wizards and observers see the
+    sessions' status (and wizards the game-done control) but no answer, score or demographic."""
     study = study_or_404(slug)
     participant = _participant(study, code)
     return render(

@@ -34,8 +34,8 @@ def test_user_without_role_gets_403(client, make_user, paper_study):
 
 
 @pytest.mark.parametrize("role,can_create,can_enroll,sees_links", [
-    ("researcher", True, True, True),
-    ("wizard", False, False, True),
+    ("researcher", True, True, False),  # links only on purpose: tests/studyapp/test_roles.py
+    ("wizard", False, False, False),
     ("observer", False, False, False),
 ])
 def test_role_matrix(client, make_user, paper_study, role, can_create, can_enroll, sees_links):

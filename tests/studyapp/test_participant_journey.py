@@ -344,8 +344,10 @@ def test_dashboard_shows_answers_scores_flags_and_excludes(staff):
     timed(c.post, target, fields | {"action": "submit"})
     detail = reverse("dashboard:participant_detail", args=[study.slug, p.code])
     html = timed(staff["observer"].get, detail).content.decode()
-    assert "attention check failed" in html and "extraversion" in html and "bfi10_attention" in html
+    assert "bfi10_attention" not in html and "researchers only" in html  # raw answers: researchers' data
     assert "Exclude" not in html and "Mark game done" not in html
+    html = timed(staff["researcher"].get, detail).content.decode()
+    assert "attention check failed" in html and "extraversion" in html and "bfi10_attention" in html
     response = Response.objects.get(instrument="bfi10")
     exclude = reverse("dashboard:response_exclude", args=[study.slug, p.code, response.pk])
     assert timed(staff["wizard"].post, exclude, {"reason": "x"}).status_code == 403

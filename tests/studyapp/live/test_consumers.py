@@ -134,3 +134,33 @@ async def test_monitor_roles_watch_and_act(redis, participant, sent):
     await comm.send_json_to({"type": "control", "op": "wizard", "emotion": "bored"})
     assert (await comm.receive_json_from())["message"] == live_inputs.BAD_WIZARD_STATE
     await comm.disconnect()
+
+
+CONTROL_OPS = [{"op": "pause"}, {"op": "resume"}, {"op": "abort", "reason": "because"},
+               {"op": "wizard", "emotion": "happy", "attention": "attentive"}, {"op": "wizard_release"},
+               {"op": "restart"}, {"op": "resume_interrupted"}]
+
+
+def _written(session_id: int) -> tuple:
+    from studyapp.models import AuditEntry, SessionEvent
+
+    s = Session.objects.get(pk=session_id)
+    return (s.status, s.attempt, s.seed, s.status_reason, SessionEvent.objects.filter(session_id=session_id).count(),
+            AuditEntry.objects.count())
+
+
+@pytest.mark.parametrize("control", CONTROL_OPS, ids=lambda c: c["op"])
+async def test_an_observer_posting_any_control_is_refused_and_nothing_is_written(redis, participant, sent,
+                                                                                 control):
+    session = await sync_to_async(participant.sessions.get)()
+    await sync_to_async(Session.objects.filter(pk=session.pk).update)(status=Session.Status.RUNNING)
+    observer = await sync_to_async(_user)("olga", "observer")
+    before = await sync_to_async(_written)(session.pk)
+    comm = WebsocketCommunicator(app(observer), f"/ws/monitor/{session.pk}/")
+    assert (await comm.connect())[0]
+    await comm.receive_json_from()
+    await comm.send_json_to({"type": "control", **control})
+    assert (await comm.receive_json_from()) == {"type": "error", "message": consumers.ERR_NOT_ALLOWED}
+    await comm.disconnect()
+    assert await sync_to_async(_written)(session.pk) == before
+    assert live_state.pop_controls(session.pk) == [] and sent == []
