@@ -98,3 +98,30 @@ async def test_the_monitor_page_points_at_the_experimenters_route(client, make_u
     html = (await sync_to_async(client.get)(reverse("dashboard:monitor_session", args=[running.pk]))).content.decode()
     assert f'data-viewer-path="/dashboard/sessions/{running.pk}/viewer/"' in html
     assert participant.token not in html
+
+
+def _ws_app():
+    from channels.auth import AuthMiddlewareStack
+    from channels.routing import URLRouter
+
+    from studyapp.routing import websocket_urlpatterns
+
+    return AuthMiddlewareStack(URLRouter(websocket_urlpatterns))  # as studyapp.asgi serves websockets
+
+
+@pytest.mark.parametrize("role,accepted", [("observer", True), (None, False), ("anonymous", False)])
+async def test_the_experimenters_scene_websocket_checks_the_login(client, make_user, running, role, accepted):
+    import viser
+    from channels.testing import WebsocketCommunicator
+
+    user = None if role == "anonymous" else await sync_to_async(make_user)("someone", role)
+    headers = await sync_to_async(_cookie)(client, user)
+    comm = WebsocketCommunicator(_ws_app(), f"/dashboard/sessions/{running.pk}/viewer", headers=headers,
+                                 subprotocols=[f"viser-v{viser.__version__}"])
+    connected, code = await comm.connect(timeout=20)
+    assert connected is accepted
+    if accepted:
+        assert isinstance((await comm.receive_output(timeout=20)).get("bytes"), bytes)  # the scene arrives
+        await comm.disconnect()
+    else:
+        assert code == 4403
