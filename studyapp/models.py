@@ -157,6 +157,7 @@ class Participant(models.Model):
     gender = models.CharField(max_length=40, blank=True, default="")
     robot_experience = models.CharField(max_length=40, blank=True, default="")
     demographics_at = models.DateTimeField(null=True, blank=True)
+    withdrawn_at = models.DateTimeField(null=True, blank=True)
     created_at = models.DateTimeField(auto_now_add=True)
 
     class Meta:

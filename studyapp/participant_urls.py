@@ -19,5 +19,6 @@ urlpatterns = [
     path("<str:token>/answer/", participant.answer, name="answer"),
     path("<str:token>/page-left/", participant.page_left, name="page_left"),
     path("<str:token>/thanks/", participant.thanks, name="thanks"),
+    path("<str:token>/withdraw/", participant.withdraw, name="withdraw"),
     path("<str:token>/speech/<int:seq>.wav", live.speech_wav, name="speech_wav"),
 ]

@@ -211,11 +211,13 @@ def _least_filled_condition(study: Study, *, pilot: bool) -> list[Condition]:
     """Conditions ordered by how many participants of the same kind (real, or pilot) they already have.
 
     Real participants are balanced among real ones only, so pilots never shift the real balance;
-    pilots are balanced among pilots, so a pilot covers every condition too.
+    pilots are balanced among pilots, so a pilot covers every condition too. Withdrawn participants
+    do not count: their condition's freed row goes to the replacement.
     """
     return list(
         study.conditions.annotate(
-            n=Count("participants", filter=Q(participants__pilot=pilot))
+            n=Count("participants", filter=Q(participants__pilot=pilot)
+                    & ~Q(participants__status=Participant.Status.WITHDRAWN))
         ).order_by("n", "order", "id")
     )
 

@@ -17,7 +17,8 @@ CONSENT_REQUIRED = _("Please give your consent first.")
 AGE_OUT_OF_RANGE = _("Please enter your age in years, from {low} to {high}.")
 
 
-def _actor(participant: Participant) -> str:
+def participant_actor(participant: Participant) -> str:
+    """How the audit log and session events name a participant who acted (never their token)."""
     return f"participant:{participant.code}"
 
 
@@ -32,7 +33,7 @@ def participant_consent(*, participant: Participant) -> Participant:
     participant.consent_at = timezone.now()
     participant.status = Participant.Status.ACTIVE
     participant.save(update_fields=["consent_at", "status"])
-    audit_record(actor=_actor(participant), action="participant_consent", study=participant.study,
+    audit_record(actor=participant_actor(participant), action="participant_consent", study=participant.study,
                  target=participant.code)
     return participant
 
@@ -47,7 +48,7 @@ def participant_decline(*, participant: Participant) -> Participant:
         participant.declined_at = timezone.now()
         participant.status = Participant.Status.DECLINED
         participant.save(update_fields=["declined_at", "status"])
-        audit_record(actor=_actor(participant), action="participant_decline", study=participant.study,
+        audit_record(actor=participant_actor(participant), action="participant_decline", study=participant.study,
                      target=participant.code)
     return participant
 

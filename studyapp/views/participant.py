@@ -31,6 +31,7 @@ from studyapp.errors import StudyError
 from studyapp.journey import consent as participant_services
 from studyapp.journey.position import Position, Step, participant_position
 from studyapp.journey.selectors import participant_by_token
+from studyapp.journey.withdrawal import participant_withdraw
 from studyapp.models import Participant
 
 UNKNOWN_LINK = "This link is not valid. Please check it, or contact the researcher who sent it."
@@ -280,6 +281,23 @@ def page_left(request: HttpRequest, participant: Participant) -> JsonResponse:
     """The beacon a page sends when it is hidden or closed: closes its page view with its duration."""
     view = q_services.page_left(participant=participant, view_id=request.POST.get("view", ""))
     return JsonResponse({"ok": view is not None})
+
+
+@require_http_methods(["GET", "POST"])
+@participant_view
+def withdraw(request: HttpRequest, participant: Participant) -> HttpResponse:
+    """Withdraw from the study: a confirmation page, then the POST ends the participation."""
+    position = participant_position(participant=participant)
+    if participant.status != Participant.Status.ACTIVE:
+        return _go(participant, position)  # nothing to withdraw from (or already withdrawn)
+    if request.method == "POST":
+        try:
+            participant = participant_withdraw(participant=participant)
+        except StudyError:
+            pass  # ended meanwhile (another tab): the position below shows where they are
+        return _go(participant, participant_position(participant=participant))
+    return render(request, "studyapp/participant/withdraw.html",
+                  _context(participant, position, back_url=step_url(participant, position)))
 
 
 @require_GET
