@@ -48,7 +48,7 @@ class ParticipantAdmin(admin.ModelAdmin):
     list_display = ("code", "study", "condition", "pilot", "status", "consent_at")
     list_filter = ("study", "condition", "pilot", "status")
     search_fields = ("code",)
-    readonly_fields = ("token",)
+    exclude = ("token",)  # the secret link only through the dashboard's audited reveal
     inlines = [SessionInline]
 
 

@@ -195,3 +195,12 @@ def test_a_researcher_reveals_a_link_on_purpose_and_it_is_audited(client, resear
     assert entry.actor == researcher and entry.target == world.done.code
     assert world.done.token not in str(entry.details)
     assert client.post(reverse("dashboard:participant_link_reveal", args=[world.slug, "NOPE"])).status_code == 404
+
+
+def test_the_admin_does_not_show_the_link_either(client, world, make_user):
+    from django.contrib.auth.models import User
+
+    User.objects.create_superuser("admin_ada", password="pw-for-tests-123")
+    client.login(username="admin_ada", password="pw-for-tests-123")
+    page = client.get(reverse("admin:studyapp_participant_change", args=[world.done.pk]))
+    assert page.status_code == 200 and world.done.token not in page.content.decode()
