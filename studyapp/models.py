@@ -207,6 +207,7 @@ class Participant(models.Model):
     gender = models.CharField(max_length=40, blank=True, default="")
     robot_experience = models.CharField(max_length=40, blank=True, default="")
     demographics_at = models.DateTimeField(null=True, blank=True)
+    withdrawn_at = models.DateTimeField(null=True, blank=True)
     created_at = models.DateTimeField(auto_now_add=True)
     # The person's id on the recruitment panel (identifying: exported apart, said so in the codebook).
     panel_id = models.CharField(max_length=128, blank=True, default="")

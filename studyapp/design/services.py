@@ -224,11 +224,12 @@ def _least_filled_condition(study: Study, *, pilot: bool) -> list[Condition]:
     """Conditions ordered by how many participants of the same kind (real, or pilot) they already have.
 
     Real participants are balanced among real ones only, so pilots never shift the real balance;
-    pilots are balanced among pilots, so a pilot covers every condition too.
+    pilots are balanced among pilots, so a pilot covers every condition too. Withdrawn participants
+    do not count: their condition's freed row goes to the replacement.
     """
     return list(
         study.conditions.annotate(
-            # who holds a row: a dropout gave theirs back, so their condition is refilled first
+            # who holds a row: a dropout or a withdrawal gave theirs back, so their condition is refilled first
             n=Count("participants", filter=Q(participants__pilot=pilot, participants__schedule_row__isnull=False))
         ).order_by("n", "order", "id")
     )
@@ -297,3 +298,11 @@ def participant_enroll(
     audit_record(actor=actor, study=study, action="participant_enroll", target=code,
                  details={"condition": row.condition.key, "row": row.index, "pilot": pilot})
     return participant
+
+
+@transaction.atomic
+def participant_link_reveal(*, participant: Participant, actor: Any) -> str:
+    """A researcher asks to see a participant's secret link again: recorded in the audit log
+    (who, when, which code), because anyone holding the link can take part in that name."""
+    audit_record(actor=actor, study=participant.study, action="participant_link_reveal", target=participant.code)
+    return participant.token

@@ -79,5 +79,5 @@ def test_participant_links_come_from_the_public_url(client, django_user_model, s
                                   sessions_per_participant=1, participants_per_condition=2)
     participant = services.participant_enroll(study=study)
     client.force_login(researcher)
-    page = client.get(reverse("dashboard:participant_list", args=[study.slug]))
+    page = client.post(reverse("dashboard:participant_link_reveal", args=[study.slug, participant.code]))
     assert f"https://study.example.org/p/{participant.token}/" in page.content.decode()
