@@ -128,6 +128,14 @@ def _write_rows(*, study: Study, condition: Condition, rows: Sequence[schedule.S
         )
 
 
+def _check_robot_choices(pole_rule: str, memory_persistence: str) -> None:
+    """The robot's design choices are named settings: an unknown one is refused, in words."""
+    if pole_rule not in PoleRule.values:
+        raise StudyError(errors.UNKNOWN_POLE_RULE.format(rule=pole_rule))
+    if memory_persistence not in MemoryPersistence.values:
+        raise StudyError(errors.UNKNOWN_MEMORY_PERSISTENCE.format(value=memory_persistence))
+
+
 def _set_instruments(study: Study, instruments: Sequence[str], actor: Any) -> None:
     """What is asked after each session: questionnaires checks the names and the BFI-10 rule."""
     from questionnaires import services as q_services
@@ -184,23 +192,12 @@ def study_create(
     _validate_design(conditions, personalities, sessions_per_participant)
     if Study.objects.filter(slug=slug).exists():
         raise StudyError(errors.DUPLICATE_STUDY_SLUG.format(slug=slug))
-    if pole_rule not in PoleRule.values:
-        raise StudyError(errors.UNKNOWN_POLE_RULE.format(rule=pole_rule))
-    if memory_persistence not in MemoryPersistence.values:
-        raise StudyError(errors.UNKNOWN_MEMORY_PERSISTENCE.format(value=memory_persistence))
+    _check_robot_choices(pole_rule, memory_persistence)
     study = Study.objects.create(
-        name=name,
-        slug=slug,
-        sessions_per_participant=sessions_per_participant,
-        participants_per_condition=participants_per_condition,
-        language=language,
-        seed=seed,
-        consent_text=consent_text,
-        status=status,
-        created_by=created_by,
-        webcam=webcam,
-        pole_rule=pole_rule,
-        memory_persistence=memory_persistence,
+        name=name, slug=slug, sessions_per_participant=sessions_per_participant,
+        participants_per_condition=participants_per_condition, language=language, seed=seed,
+        consent_text=consent_text, status=status, created_by=created_by, webcam=webcam,
+        pole_rule=pole_rule, memory_persistence=memory_persistence,
     )
     if instruments is not None:
         _set_instruments(study, instruments, created_by)
