@@ -80,8 +80,9 @@ class Stack:
                 "--unixsocket", str(sock),
                 "--unixsocketperm", "700",
                 "--dir", str(data_dir),
-                "--dbfilename", "redis.rdb",
-                "--save", "60", "1",
+                # Nothing in Redis outlives a session (moves, webcam frames, controls, broker messages):
+                # no snapshot and no log, so a participant's camera frames never reach the disk.
+                "--save", "",
                 "--appendonly", "no",
                 "--daemonize", "no",
             ],
