@@ -1,1 +1,1 @@
-"""The participant's journey: consent, demographics, where they are, the questionnaire host."""
+"""The participant's journey: the public link and panels, consent, the device check, sessions in order, endings, withdrawal."""
