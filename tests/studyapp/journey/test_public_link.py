@@ -160,3 +160,20 @@ def test_an_italian_study_checks_the_device_in_italian(client, db):
     assert "Controllo del dispositivo" in page and "Il tuo browser non può mostrare grafica 3D" in page
     refused = client.post(_url(s), {"decision": "agree"}).content.decode()
     assert "Completa il controllo del dispositivo" in refused
+
+
+def test_completion_shows_the_code_and_sends_the_person_back_to_prolific(client, study):
+    import random
+
+    from django.utils import timezone
+
+    from tests.studyapp.data_helpers import complete_session
+
+    Study.objects.filter(pk=study.pk).update(panel=Panel.PROLIFIC, panel_endings={"completed": {"code": "CK7Q2"}})
+    client.post(_url(study, PROLIFIC_PID="pid-done"), {"decision": "agree", "device_check": "passed"})
+    participant = Participant.objects.get()
+    Participant.objects.filter(pk=participant.pk).update(demographics_at=timezone.now())
+    for session in participant.sessions.order_by("index"):
+        complete_session(participant, session, random.Random(3))
+    page = client.get(reverse("participant:thanks", args=[participant.token])).content.decode()
+    assert "CK7Q2" in page and f'href="{PROLIFIC_COMPLETE_URL}?cc=CK7Q2"' in page
