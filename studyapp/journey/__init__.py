@@ -1,1 +1,1 @@
-"""The participant's journey: the public link and panels, consent, the device check, sessions in order, endings, withdrawal."""
+"""The participant's journey: public link and panels, consent, device check, sessions in order, endings."""
