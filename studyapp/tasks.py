@@ -96,10 +96,11 @@ def _job_progress(task: Task) -> Callable[[float, str], None]:
 
 
 @shared_task(bind=True, name=queue.BUILD_REPORT, acks_late=True)
-def build_report(self: Task, study_id: int, include_pilot: bool, user_id: int | None) -> dict[str, object]:
+def build_report(self: Task, study_id: int, include_pilot: bool, user_id: int | None,
+                 include_dropouts: bool = False) -> dict[str, object]:
     """Write the study report into var/jobs/<task id>/ (the service does the work and the audit)."""
     return jobs.report_job_run(job_id=self.request.id, study_id=int(study_id), include_pilot=bool(include_pilot),
-                               user_id=user_id, progress=_job_progress(self))
+                               user_id=user_id, progress=_job_progress(self), include_dropouts=bool(include_dropouts))
 
 
 @shared_task(bind=True, name=queue.BUILD_EXPORT, acks_late=True)

@@ -18,6 +18,8 @@ class ReportJobForm(forms.Form):
     """What a report should include (excluded sessions are always counted by reason)."""
 
     include_pilot = forms.BooleanField(required=False, label="Include pilot participants (flagged)")
+    include_dropouts = forms.BooleanField(required=False,
+                                          label="Include sessions of participants who dropped out (flagged)")
 
 
 class PilotJobForm(forms.Form):

@@ -181,7 +181,7 @@ def _actor(user_id: int | None, fallback: str) -> Any:
 
 
 def report_build(*, study: Study, out_dir: Path, include_pilot: bool, actor: Any,
-                 progress: Progress | None = None) -> ReportResult:
+                 progress: Progress | None = None, include_dropouts: bool = False) -> ReportResult:
     """The study report from stored rows, written into ``out_dir``, and the audit line that says so."""
     from studyapp.data.analysis import generate_report
     from studyapp.data.report_input import report_input
@@ -189,14 +189,15 @@ def report_build(*, study: Study, out_dir: Path, include_pilot: bool, actor: Any
     say = progress or (lambda fraction, message: None)
     say(0.0, "reading stored data")
     start = time.perf_counter()
-    data = report_input(study=study, include_pilot=include_pilot)
+    data = report_input(study=study, include_pilot=include_pilot, include_dropouts=include_dropouts)
     read_s = time.perf_counter() - start
     say(0.1, "computing the report")
     result = generate_report(data, out_dir, progress=lambda f, m: say(0.1 + 0.85 * f, m))
     result.timings["read_stored_data"] = read_s
     result.timings["wall"] = time.perf_counter() - start
     audit_record(actor=actor, action="report", study=study, target=str(out_dir),
-                 details={"include_pilot": include_pilot, "data_sha256": result.data_hash,
+                 details={"include_pilot": include_pilot, "include_dropouts": include_dropouts,
+                          "data_sha256": result.data_hash,
                           "sessions": len(data.scores_wide), "files": [p.name for p in result.files],
                           "seconds": round(result.timings["wall"], 3)},
                  data=result.data_hash)
@@ -253,13 +254,14 @@ def _run(job_id: str, study_id: int, output: str, work: Work, forward: Progress 
 
 
 def report_job_run(*, job_id: str, study_id: int, include_pilot: bool, user_id: int | None,
-                   progress: Progress | None = None) -> dict[str, Any]:
+                   progress: Progress | None = None, include_dropouts: bool = False) -> dict[str, Any]:
     """Run a report job: report files in ``<job>/report/``, zipped too; idempotent per job."""
 
     from studyapp.data.export.writers import zip_directory
 
     def work(status: JobStatus, say: Progress, study: Study, out: Path) -> None:
         result = report_build(study=study, out_dir=out, include_pilot=include_pilot,
+                              include_dropouts=include_dropouts,
                               actor=_actor(user_id, "task:build_report"), progress=say)
         zip_directory(out, job_dir(job_id) / REPORT_ZIP)
         status.files = [p.name for p in result.files] + [REPORT_ZIP]
@@ -342,11 +344,12 @@ def _send(status: JobStatus, send: Callable[[], object]) -> JobStatus:
     return job_status(job_id=status.id) or status
 
 
-def report_enqueue(*, study: Study, include_pilot: bool, user: Any) -> JobStatus:
+def report_enqueue(*, study: Study, include_pilot: bool, user: Any, include_dropouts: bool = False) -> JobStatus:
     """Queue a report job for the worker; the job directory exists before the task runs."""
-    status = job_create(kind="report", study=study, user=user, params={"include_pilot": include_pilot})
+    status = job_create(kind="report", study=study, user=user,
+                        params={"include_pilot": include_pilot, "include_dropouts": include_dropouts})
     return _send(status, lambda: queue.task(queue.BUILD_REPORT).apply_async(
-        args=(study.pk, include_pilot, status.user_id), task_id=status.id))
+        args=(study.pk, include_pilot, status.user_id, include_dropouts), task_id=status.id))
 
 
 def export_enqueue(*, study: Study, include_pilot: bool, include_excluded: bool, user: Any) -> JobStatus:

@@ -3,6 +3,7 @@
 The frames come from the very export row generators (so the report and the exported CSVs can
 never disagree), typed column by column from the export codebook. Excluded sessions are always
 included (flagged) so the report can count exclusions by reason; pilots only when asked.
+Dropouts' sessions are always read (flagged); ``include_dropouts`` tells the report to analyse them.
 """
 
 from __future__ import annotations
@@ -50,7 +51,8 @@ def report_options(*, include_pilot: bool) -> ExportOptions:
     return ExportOptions(include_pilot=include_pilot, include_excluded=True)
 
 
-def report_input(*, study: Study, include_pilot: bool = False, min_theme_count: int = 5) -> ReportInput:
+def report_input(*, study: Study, include_pilot: bool = False, include_dropouts: bool = False,
+                 min_theme_count: int = 5) -> ReportInput:
     """scores_wide, responses_long and codes of a study, in the schema of studyapp.data.analysis.schema."""
     options = report_options(include_pilot=include_pilot)
     codes = frame_of(codes_rows, "codes.csv", study, options)
@@ -61,6 +63,7 @@ def report_input(*, study: Study, include_pilot: bool = False, min_theme_count: 
         study=study.name,
         seed=int(study.seed),
         include_pilot=include_pilot,
+        include_dropouts=include_dropouts,
         min_theme_count=min_theme_count,
         design={"pole_rule": study.pole_rule, "memory_persistence": study.memory_persistence},
     )

@@ -99,6 +99,7 @@ def report_start(request: HttpRequest, slug: str) -> HttpResponse:
     form = ReportJobForm(request.POST)
     form.is_valid()
     status = jobs.report_enqueue(study=study, include_pilot=form.cleaned_data.get("include_pilot", False),
+                                 include_dropouts=form.cleaned_data.get("include_dropouts", False),
                                  user=request.user)
     return _started(request, study, status)
 

@@ -84,6 +84,16 @@ def test_report_job_runs_and_shows_the_report(study, researcher, client, eager):
     assert status["view_url"].replace("&", "&amp;") in page and "js/jobs.js" in page
 
 
+def test_report_form_has_the_dropouts_checkbox_and_passes_it_on(study, researcher, client, eager):
+    client.force_login(researcher)
+    page = client.get(_urls("paper")["data"]).content.decode()
+    assert 'name="include_dropouts"' in page and "dropped out" in page
+    job = client.post(_urls("paper")["report"], {"include_dropouts": "on"}, **FETCH).json()
+    assert job["state"] == "SUCCESS"
+    entry = AuditEntry.objects.get(action="report")
+    assert entry.details["include_dropouts"] is True and entry.details["include_pilot"] is False
+
+
 def test_export_job_zip_download(study, researcher, client, eager):
     client.force_login(researcher)
     job = client.post(_urls("paper")["export"], {"include_excluded": "on"}, **FETCH).json()

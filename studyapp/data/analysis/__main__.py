@@ -1,6 +1,6 @@
 """``python -m studyapp.data.analysis``: the report from an export directory, without Django.
 
-    python -m studyapp.data.analysis EXPORT_DIR --out DIR [--include-pilot] [--seed N]
+    python -m studyapp.data.analysis EXPORT_DIR --out DIR [--include-pilot] [--include-dropouts] [--seed N]
     python -m studyapp.data.analysis --synthetic 7 --out DIR      # a generated study
 """
 
@@ -29,15 +29,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--synthetic", type=int, metavar="SEED",
                         help="use a generated study in the paper's design instead")
     parser.add_argument("--include-pilot", action="store_true")
+    parser.add_argument("--include-dropouts", action="store_true",
+                        help="analyse the sessions of participants who dropped out too")
     parser.add_argument("--seed", type=int, default=0, help="the study's seed (footer)")
     parser.add_argument("--study", default="study", help="study name (title)")
     args = parser.parse_args(argv)
     if args.synthetic is not None:
         data = replace(make_synthetic_study(seed=args.synthetic),
-                       include_pilot=args.include_pilot)
+                       include_pilot=args.include_pilot, include_dropouts=args.include_dropouts)
     elif args.export_dir is not None:
         data = read_export(args.export_dir, study=args.study, seed=args.seed,
-                           include_pilot=args.include_pilot)
+                           include_pilot=args.include_pilot, include_dropouts=args.include_dropouts)
     else:
         parser.error(NEED_SOURCE)
     result = generate_report(data, args.out)

@@ -56,4 +56,5 @@ COLUMN_DOCS: Mapping[str, str] = {
     "analysed_sessions": "sessions entering the statistics",
     "pilot_sessions": "pilot sessions included (only with --include-pilot)",
     "pilot_left_out": "pilot sessions left out of the report",
+    "dropouts_left_out": "sessions of participants who dropped out, left out of the report (completers only)",
 }

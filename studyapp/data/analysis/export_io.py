@@ -36,7 +36,7 @@ def _read(path: Path) -> pd.DataFrame:
 
 
 def read_export(directory: Path, *, study: str = "study", seed: int = 0,
-                include_pilot: bool = False) -> ReportInput:
+                include_pilot: bool = False, include_dropouts: bool = False) -> ReportInput:
     """ReportInput from ``scores_wide.csv``, ``responses_long.csv`` and optional ``codes.csv``."""
     directory = Path(directory)
     for name in (SCORES_FILE, RESPONSES_FILE):
@@ -47,7 +47,7 @@ def read_export(directory: Path, *, study: str = "study", seed: int = 0,
         scores_wide=_read(directory / SCORES_FILE),
         responses_long=_read(directory / RESPONSES_FILE),
         codes=_read(codes_path) if codes_path.exists() else None,
-        study=study, seed=seed, include_pilot=include_pilot,
+        study=study, seed=seed, include_pilot=include_pilot, include_dropouts=include_dropouts,
         design=_design(directory / BEHAVIOUR_FILE),
     )
 

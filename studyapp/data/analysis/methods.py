@@ -116,20 +116,33 @@ def design_sentence(design: Mapping[str, str]) -> str:
     return f"Robot. In every session {'; '.join(clauses)}. " if clauses else ""
 
 
+def dropout_sentence(total: pd.Series, *, include_dropouts: bool) -> str:
+    """What happened to the sessions of participants who dropped out (completers by default)."""
+    if include_dropouts:
+        return "Sessions of participants who dropped out were included and are flagged in the data."
+    n_drop = int(total.dropouts_left_out)
+    if not n_drop:
+        return "No session came from a participant who dropped out."
+    return (f"{count(n_drop, 'session')} of participants who dropped out "
+            f"{'was' if n_drop == 1 else 'were'} left out (completers only).")
+
+
 def methods_paragraph(tables: ReportTables, versions: dict[str, str], *,
-                      include_pilot: bool, min_theme_count: int, design: Mapping[str, str] | None = None) -> str:
+                      include_pilot: bool, min_theme_count: int, design: Mapping[str, str] | None = None,
+                      include_dropouts: bool = False) -> str:
     """One paragraph describing sample, robot, measures and analysis with the numbers filled in."""
     sample = tables.sample.set_index("condition")
     total = sample.loc[TOTAL]
     per = _per_condition(sample)
     excl = _exclusion_clause(total)
     pilot = _pilot_sentence(total, include_pilot=include_pilot)
+    dropouts = dropout_sentence(total, include_dropouts=include_dropouts)
     alpha_text = _reliability_clause(tables.reliability)
     return (
         f"Participants. {count(int(total.participants), 'participant')} ({per}) completed "
         f"{count(int(total.sessions), 'session')}; {excl}, leaving "
         f"{count(int(total.analysed_sessions), 'session')} from "
-        f"{count(int(total.analysed_participants), 'participant')} for analysis. {pilot} "
+        f"{count(int(total.analysed_participants), 'participant')} for analysis. {pilot} {dropouts} "
         f"{design_sentence(design or {})}"
         f"Measures. After each session participants rated the robot on the BFI-10 (observer "
         f"form, 5-point Likert scale); a trait score is the mean of its two items after reverse "

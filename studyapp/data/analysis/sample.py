@@ -1,7 +1,8 @@
 """Which sessions are analysed, and the sample table that says so (and why not).
 
 ``excluded`` in scores_wide is authoritative (the researcher may overrule a flag); the
-reasons only explain it. Pilot data are out of scope unless the caller asks for them.
+reasons only explain it. Pilot data, and the sessions of participants who dropped out
+(the report analyses completers), are out of scope unless the caller asks for them.
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ SAMPLE_COLUMNS: tuple[str, ...] = (
     "analysed_sessions",
     "pilot_sessions",
     "pilot_left_out",
+    "dropouts_left_out",
 )
 TOTAL = "total"
 _ALIASES = {
@@ -49,9 +51,17 @@ def _truthy(series: pd.Series) -> pd.Series:
     return text.isin(("true", "1", "1.0", "yes", "y", "t"))
 
 
+def dropped_out(scores: pd.DataFrame) -> pd.Series:
+    """Which sessions belong to a participant who dropped out; none in data without the column."""
+    if "dropped_out" not in scores:
+        return pd.Series(False, index=scores.index)
+    return _truthy(scores["dropped_out"])
+
+
 def in_scope(data: ReportInput) -> pd.DataFrame:
-    """The sessions the report speaks about: all, minus pilot unless included."""
+    """The sessions the report speaks about: all, minus pilots and dropouts unless included."""
     scores = data.scores_wide.copy()
+    scores["dropped_out"] = dropped_out(scores)
     for col in ("pilot", "attention_ok", "excluded", "speed_flag"):
         scores[col] = _truthy(scores[col])
     reason = scores["exclusion_reason"]
@@ -59,6 +69,8 @@ def in_scope(data: ReportInput) -> pd.DataFrame:
     scores["condition"] = scores["condition"].astype(str)
     if not data.include_pilot:
         scores = scores[~scores["pilot"]]
+    if not data.include_dropouts:
+        scores = scores[~scores["dropped_out"]]
     return scores.reset_index(drop=True)
 
 
@@ -86,6 +98,8 @@ def sample_table(data: ReportInput) -> pd.DataFrame:
     """Participants and sessions per condition, exclusions by reason, plus a total row."""
     scope = in_scope(data)
     all_pilot = data.scores_wide[_truthy(data.scores_wide["pilot"])]
+    pilot_ok = data.include_pilot | ~_truthy(data.scores_wide["pilot"])
+    left_dropouts = data.scores_wide[pilot_ok & dropped_out(data.scores_wide)]
     rows = []
     groups = [(c, scope["condition"] == c) for c in ordered_conditions(scope["condition"])]
     groups.append((TOTAL, pd.Series(True, index=scope.index)))
@@ -97,9 +111,9 @@ def sample_table(data: ReportInput) -> pd.DataFrame:
             for reason in exclusion_reasons(row):
                 counts[reason] += 1
         kept = part[~part["excluded"]]
-        pilot_cond = (
-            all_pilot if condition == TOTAL
-            else all_pilot[all_pilot["condition"].astype(str) == condition]
+        pilot_cond, dropout_cond = (
+            (frame if condition == TOTAL else frame[frame["condition"].astype(str) == condition])
+            for frame in (all_pilot, left_dropouts)
         )
         rows.append(
             {
@@ -114,6 +128,7 @@ def sample_table(data: ReportInput) -> pd.DataFrame:
                 "analysed_sessions": len(kept),
                 "pilot_sessions": int(part["pilot"].sum()),
                 "pilot_left_out": 0 if data.include_pilot else len(pilot_cond),
+                "dropouts_left_out": 0 if data.include_dropouts else len(dropout_cond),
             }
         )
     return pd.DataFrame(rows, columns=list(SAMPLE_COLUMNS))

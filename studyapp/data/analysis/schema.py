@@ -25,6 +25,8 @@ open_text            str      answer to the open question
 speed_flag           bool     questionnaire answered implausibly fast
 ==================== ======== ==========================================================
 
+Optional: ``dropped_out`` (bool, the participant dropped out; their sessions are left out
+unless ``include_dropouts``; data without the column have no dropouts).
 Extra columns (e.g. Godspeed scores) are allowed and ignored.
 
 ``responses_long`` — one row per answered item: participant, session_index, instrument
@@ -127,6 +129,7 @@ class ReportInput:
     study: str = "study"
     seed: int = 0
     include_pilot: bool = False
+    include_dropouts: bool = False
     min_theme_count: int = 5
     scales: Mapping[str, tuple[tuple[str, bool], ...]] = field(
         default_factory=lambda: dict(BFI10_SCALES)

@@ -88,6 +88,7 @@ class SyntheticDesign:
     speed_flags: int = 0
     manual_exclusions: int = 0
     pilot_participants: int = 0
+    dropout_participants: int = 0  # per condition, the first ones: their sessions flagged dropped_out
 
 
 def _schedule(n: int, rng: np.random.Generator) -> list[list[dict[str, int]]]:
@@ -129,6 +130,7 @@ def make_synthetic_study(seed: int = 0, design: SyntheticDesign | None = None) -
     rng = np.random.default_rng(seed)
     rows = _Rows()
     pid = 0
+    dropouts: set[str] = set()
     for condition in design.conditions:
         n_total = design.participants_per_condition + design.pilot_participants
         people = _schedule(n_total, rng)
@@ -136,7 +138,10 @@ def make_synthetic_study(seed: int = 0, design: SyntheticDesign | None = None) -
             pid += 1
             pilot = k >= design.participants_per_condition
             _add_participant(rows, f"P{pid:03d}", condition, pilot, sessions, design, rng)
+            if k < design.dropout_participants:
+                dropouts.add(f"P{pid:03d}")
     scores_wide = pd.DataFrame(rows.scores)
+    scores_wide["dropped_out"] = scores_wide["participant"].isin(dropouts)
     responses = pd.DataFrame(rows.responses)
     _inject_exclusions(scores_wide, responses, design, rng)
     return ReportInput(scores_wide=scores_wide, responses_long=responses,

@@ -1,4 +1,4 @@
-"""``study_report STUDY --out DIR [--include-pilot]``: the paper's tables, figures and report."""
+"""``study_report STUDY --out DIR [--include-pilot] [--include-dropouts]``: the paper's tables, figures and report."""
 
 from __future__ import annotations
 
@@ -14,14 +14,18 @@ from studyapp.errors import StudyError
 
 class Command(BaseCommand):
     help = ("Write report.html, report.pdf, every table as CSV and every figure as PNG, computed from the "
-            "stored data (excluded sessions counted by reason, pilots only with --include-pilot).")
+            "stored data (excluded sessions counted by reason, pilots only with --include-pilot, "
+            "dropouts' sessions only with --include-dropouts).")
 
     def add_arguments(self, parser: CommandParser) -> None:
         parser.add_argument("study", help="study slug")
         parser.add_argument("--out", type=Path, required=True, help="output directory")
         parser.add_argument("--include-pilot", action="store_true", help="include (flagged) pilot participants")
+        parser.add_argument("--include-dropouts", action="store_true",
+                            help="include the (flagged) sessions of participants who dropped out")
 
-    def handle(self, *args: Any, study: str, out: Path, include_pilot: bool, **options: Any) -> None:
+    def handle(self, *args: Any, study: str, out: Path, include_pilot: bool, include_dropouts: bool,
+               **options: Any) -> None:
         try:
             obj = selectors.study_get(slug=study)
         except StudyError as exc:
@@ -30,7 +34,8 @@ class Command(BaseCommand):
             raise CommandError(f"--out {out} is a file; give a directory for the report.")
         verbose = int(options.get("verbosity", 1)) > 1
         result = jobs.report_build(
-            study=obj, out_dir=out, include_pilot=include_pilot, actor="command:study_report",
+            study=obj, out_dir=out, include_pilot=include_pilot, include_dropouts=include_dropouts,
+            actor="command:study_report",
             progress=(lambda f, m: self.stdout.write(f"{f:5.0%} {m}")) if verbose else None,
         )
         for path in result.files:

@@ -102,3 +102,29 @@ def test_report_of_a_study_without_data(paper_study, tmp_path):
     assert data.scores_wide.empty and data.responses_long.empty and data.codes.empty
     call_command("study_report", "paper", "--out", str(tmp_path))
     assert (tmp_path / "report.html").exists() and (tmp_path / "table2_poles.csv").exists()
+
+
+def _drop_out(code: str) -> None:
+    from studyapp.models import Participant
+
+    Participant.objects.filter(code=code).update(status=Participant.Status.DROPPED_OUT)
+
+
+def test_report_analyses_completers_and_says_how_many_dropout_sessions_it_left_out(study, tmp_path):
+    import html
+
+    _drop_out("P003")
+    data = report_input(study=study)
+    assert data.scores_wide.dropped_out.sum() == 3 and not data.include_dropouts  # read, flagged
+    call_command("study_report", "paper", "--out", str(tmp_path / "completers"))
+    sample = pd.read_csv(tmp_path / "completers" / "sample.csv").set_index("condition")
+    assert sample.loc["total", "dropouts_left_out"] == 3 and sample.loc["total", "participants"] == 5
+    text = html.unescape((tmp_path / "completers" / "report.html").read_text())
+    assert "3 sessions of participants who dropped out were left out (completers only)." in text
+    call_command("study_report", "paper", "--out", str(tmp_path / "all"), "--include-dropouts")
+    sample = pd.read_csv(tmp_path / "all" / "sample.csv").set_index("condition")
+    assert sample.loc["total", "dropouts_left_out"] == 0 and sample.loc["total", "participants"] == 6
+    text = html.unescape((tmp_path / "all" / "report.html").read_text())
+    assert "Sessions of participants who dropped out were included and are flagged in the data." in text
+    flags = [e.details["include_dropouts"] for e in AuditEntry.objects.filter(action="report").order_by("pk")]
+    assert flags == [False, True]

@@ -1,9 +1,10 @@
 # PersonaLab: the report's Tables 2-5 from this export folder alone, in base R.
 #
-#   Rscript analysis.R [EXPORT_DIR] [OUT_DIR] [--include-pilot]
+#   Rscript analysis.R [EXPORT_DIR] [OUT_DIR] [--include-pilot] [--include-dropouts]
 #
 # Reads scores_wide.csv (one row per session), keeps the sessions the report analyses (excluded
-# sessions dropped; pilot sessions dropped unless --include-pilot) and writes
+# sessions dropped; pilot sessions dropped unless --include-pilot; sessions of participants who
+# dropped out dropped unless --include-dropouts, as the report analyses completers) and writes
 # table2_poles.csv, table3_conditions.csv, table4_anova.csv and table5_cross.csv into OUT_DIR
 # (default EXPORT_DIR/R_tables) with the report's columns, so the two can be compared cell by cell.
 # Conventions, as the report's (codebook.csv and the report's glossary say the same):
@@ -19,7 +20,8 @@
 
 args <- commandArgs(trailingOnly = TRUE)
 include_pilot <- "--include-pilot" %in% args
-args <- args[args != "--include-pilot"]
+include_dropouts <- "--include-dropouts" %in% args
+args <- args[!(args %in% c("--include-pilot", "--include-dropouts"))]
 export_dir <- if (length(args) >= 1) args[1] else "."
 out_dir <- if (length(args) >= 2) args[2] else file.path(export_dir, "R_tables")
 dir.create(out_dir, showWarnings = FALSE, recursive = TRUE)
@@ -38,6 +40,9 @@ scores <- read.csv(file.path(export_dir, "scores_wide.csv"), stringsAsFactors = 
                    na.strings = "")
 scores <- scores[!truthy(scores$excluded), , drop = FALSE]
 if (!include_pilot) scores <- scores[!truthy(scores$pilot), , drop = FALSE]
+if (!include_dropouts && "dropped_out" %in% names(scores)) {
+  scores <- scores[!truthy(scores$dropped_out), , drop = FALSE]
+}
 for (s in SCORES) scores[[s]] <- suppressWarnings(as.numeric(scores[[s]]))
 for (t in names(WEIGHT)) {
   w <- as.numeric(scores[[WEIGHT[[t]]]])

@@ -7,7 +7,8 @@
 *
 * Conventions, as the report's (and analysis.R's):
 *  - excluded sessions are left out, and so are pilot sessions (delete the SELECT IF on pilot
-*    below to keep them, as the report's --include-pilot does);
+*    below to keep them, as the report's --include-pilot does) and the sessions of participants
+*    who dropped out (delete the SELECT IF on dropped_out, as --include-dropouts does);
 *  - poles come from the weights: w >= 1/3 is the high pole, w <= -1/3 the low pole;
 *  - Mann-Whitney U of G1 (= R's W), p two-sided from the normal approximation with tie and
 *    continuity correction; r = |Z| / sqrt(n1 + n2) (Z without continuity correction);
@@ -26,6 +27,7 @@ GET FILE='data.sav'.
 RECODE extraversion agreeableness conscientiousness emotional_stability openness (-9=SYSMIS).
 SELECT IF (excluded = 0).
 SELECT IF (pilot = 0).
+SELECT IF (dropped_out = 0).
 
 STRING pole_E pole_A pole_C (A2).
 IF (w_c >= 1/3) pole_C = 'HC'.

@@ -28,7 +28,7 @@ def _poles(row: pd.Series) -> set[str]:
 def test_paper_design_is_balanced():
     data = make_synthetic_study(seed=1)
     s = data.scores_wide
-    assert tuple(s.columns) == SCORES_WIDE_COLUMNS
+    assert tuple(s.columns) == (*SCORES_WIDE_COLUMNS, "dropped_out")  # as the export writes it
     assert tuple(data.responses_long.columns) == RESPONSES_LONG_COLUMNS
     assert len(s) == 144
     for condition in ("not_speaking", "speaking"):

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import shutil
 import subprocess
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -107,6 +108,25 @@ def test_spss_syntax_reproduces_tables_2_to_5_of_a_synthetic_study(tmp_path):
     normal approximation, the one the syntax computes)."""
     data = make_synthetic_study(seed=7, design=SyntheticDesign(
         attention_failures=3, speed_flags=2, manual_exclusions=1, pilot_participants=2))
+    assert_sps_reproduces(synthetic_export(data, tmp_path), dict(compute_tables(data).named()))
+
+
+DROPOUTS = SyntheticDesign(participants_per_condition=6, dropout_participants=2, pilot_participants=1)
+
+
+def test_r_script_leaves_dropouts_out_by_default_as_the_report_does(tmp_path):
+    data = make_synthetic_study(seed=5, design=DROPOUTS)
+    assert_r_reproduces(synthetic_export(data, tmp_path), dict(compute_tables(data).named()))
+
+
+def test_r_script_includes_dropouts_with_the_reports_option(tmp_path):
+    data = replace(make_synthetic_study(seed=5, design=DROPOUTS), include_dropouts=True)
+    assert_r_reproduces(synthetic_export(data, tmp_path), dict(compute_tables(data).named()),
+                        "--include-dropouts")
+
+
+def test_spss_syntax_leaves_dropouts_out_as_the_report_does(tmp_path):
+    data = make_synthetic_study(seed=7, design=replace(DROPOUTS, participants_per_condition=24))
     assert_sps_reproduces(synthetic_export(data, tmp_path), dict(compute_tables(data).named()))
 
 
