@@ -7,12 +7,14 @@ own database is never touched.
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import json
 import os
 import socket
 import subprocess
 import sys
 import tempfile
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 from studyapp.infra.config import BASE_DIR
@@ -26,12 +28,13 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
-def run_bench(quick: bool = False) -> dict[str, float]:
-    """Start the stack, prepare participants, let them all answer, report the latencies."""
-    from studyapp.bench.load import run_users
+@contextlib.contextmanager
+def private_stack(*prepare: str) -> Iterator[tuple[str, object, Callable[..., object]]]:
+    """A migrated temporary database, ``python -m <prepare…>`` run on it (its last stdout line is
+    JSON), then Redis and daphne on it; yields the server's base URL, what prepare printed, and a
+    function running ``python -m <args…>`` on that database (its JSON line) for checks afterwards."""
     from studyapp.infra.stack import Stack
 
-    users = 10 if quick else USERS
     with tempfile.TemporaryDirectory(prefix="personalab-bench-") as tmp:
         env = {k: v for k, v in os.environ.items() if k not in ("DATABASE_URL", "REDIS_URL")}
         env.update(PERSONALAB_VAR_DIR=tmp, PYTHONPATH=str(BASE_DIR), DJANGO_SETTINGS_MODULE="studyapp.settings")
@@ -42,7 +45,10 @@ def run_bench(quick: bool = False) -> dict[str, float]:
             return out.stdout
 
         manage("manage.py", "migrate", "--verbosity", "0")
-        tokens = json.loads(manage("-m", "studyapp.bench.load", "prepare", str(users)).strip().splitlines()[-1])
+        def module(*args: str) -> object:
+            return json.loads(manage("-m", *args).strip().splitlines()[-1])
+
+        prepared = module(*prepare)
         saved = os.environ.get("PERSONALAB_VAR_DIR")
         os.environ["PERSONALAB_VAR_DIR"] = tmp
         stack = Stack(env=env, log_dir=Path(tmp) / "logs")
@@ -50,13 +56,22 @@ def run_bench(quick: bool = False) -> dict[str, float]:
             stack.start_redis()
             port = _free_port()
             stack.start_daphne(port=port)
-            result = asyncio.run(run_users(f"http://127.0.0.1:{port}", tokens))
+            yield f"http://127.0.0.1:{port}", prepared, module
         finally:
             stack.stop()
             if saved is None:
                 os.environ.pop("PERSONALAB_VAR_DIR", None)
             else:
                 os.environ["PERSONALAB_VAR_DIR"] = saved
+
+
+def run_bench(quick: bool = False) -> dict[str, float]:
+    """Start the stack, prepare participants, let them all answer, report the latencies."""
+    from studyapp.bench.load import run_users
+
+    users = 10 if quick else USERS
+    with private_stack("studyapp.bench.load", "prepare", str(users)) as (base, tokens, _):
+        result = asyncio.run(run_users(base, tokens))
     summary = result.summary()
     return {"page_p95_ms_50_users": summary["page_p95_ms"], "autosave_p95_ms_50_users": summary["answer_p95_ms"],
             "page_errors": summary["errors"]}

@@ -26,6 +26,7 @@ PARTS: dict[str, str] = {
     "power": "studyapp.bench.power",
     "pilot": "studyapp.bench.pilot",
     "pages": "studyapp.bench.pages",
+    "join": "studyapp.bench.join",
     "faults": "studyapp.bench.faults",
 }
 
