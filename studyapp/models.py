@@ -95,6 +95,9 @@ class Study(models.Model):
     panel_endings = models.JSONField(
         default=dict, blank=True,
         help_text="Per ending (completed, declined, screened_out, full, withdrawn): its code and redirect URL.")
+    retention_days = models.PositiveIntegerField(
+        default=365,
+        help_text="Days after a participation ends that its identifying data are kept (purge_study removes them).")
 
     class Meta:
         verbose_name_plural = "studies"
@@ -208,6 +211,8 @@ class Participant(models.Model):
     robot_experience = models.CharField(max_length=40, blank=True, default="")
     demographics_at = models.DateTimeField(null=True, blank=True)
     withdrawn_at = models.DateTimeField(null=True, blank=True)
+    # When retention (purge_study) or an erasure on request removed the identifying data.
+    purged_at = models.DateTimeField(null=True, blank=True)
     created_at = models.DateTimeField(auto_now_add=True)
     # The person's id on the recruitment panel (identifying: exported apart, said so in the codebook).
     panel_id = models.CharField(max_length=128, blank=True, default="")
