@@ -194,6 +194,7 @@ class Participant(models.Model):
         COMPLETED = "completed", "Completed"
         WITHDRAWN = "withdrawn", "Withdrawn"
         DROPPED_OUT = "dropped_out", "Dropped out"
+        ERASED = "erased", "Erased on request"
 
     study = models.ForeignKey(Study, on_delete=models.CASCADE, related_name="participants")
     code = models.CharField(max_length=40)

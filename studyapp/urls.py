@@ -22,6 +22,8 @@ dashboard_patterns = (
         path("monitor/<int:session_id>/", monitor.monitor_session, name="monitor_session"),
         path("studies/<slug:slug>/participants/<str:code>/", responses.participant_detail,
              name="participant_detail"),
+        path("studies/<slug:slug>/participants/<str:code>/erase/", responses.participant_erase,
+             name="participant_erase"),
         path("studies/<slug:slug>/participants/<str:code>/link/", dashboard.participant_link_reveal,
              name="participant_link_reveal"),
         path("studies/<slug:slug>/participants/<str:code>/responses/<int:response_id>/exclude/",

@@ -16,6 +16,7 @@ import shutil
 import tempfile
 import time
 import uuid
+import zipfile
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -389,3 +390,25 @@ def study_jobs(*, study: Study, limit: int = 10) -> list[JobStatus]:
         if status.study == study.slug:
             found.append(status)
     return sorted(found, key=lambda s: s.updated_at, reverse=True)[:limit]
+
+
+def _mentions(path: Path, pattern: re.Pattern[bytes]) -> bool:
+    """Whether a job file holds the pattern (zip members are read too)."""
+    if zipfile.is_zipfile(path):
+        with zipfile.ZipFile(path) as archive:
+            return any(pattern.search(archive.read(name)) for name in archive.namelist())
+    return bool(pattern.search(path.read_bytes()))
+
+
+def jobs_delete_mentioning(*, study: Study, code: str) -> list[str]:
+    """Delete the study's job directories whose files name the participant code (erasure: old
+    exports and reports are copies; a new job makes them again without the participant)."""
+    pattern = re.compile(rb"(?<![A-Za-z0-9_-])" + re.escape(code.encode()) + rb"(?![A-Za-z0-9_-])")
+    removed = []
+    for status in study_jobs(study=study, limit=10**9):
+        directory = job_dir(status.id)
+        files = [p for p in directory.rglob("*") if p.is_file() and p.name != STATUS_FILE]
+        if any(_mentions(p, pattern) for p in files):
+            shutil.rmtree(directory, ignore_errors=True)
+            removed.append(status.id)
+    return removed

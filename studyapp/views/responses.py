@@ -16,6 +16,7 @@ from questionnaires.forms import ExcludeForm
 from questionnaires.models import Response
 from studyapp import roles
 from studyapp.errors import StudyError
+from studyapp.journey.erasure import participant_erase as erase_service
 from studyapp.journey.sessions import session_start
 from studyapp.live import lifecycle as live_services
 from studyapp.models import Participant, Session, Study
@@ -24,6 +25,8 @@ from studyapp.views.common import study_or_404
 GAME_MARKED_DONE = "Session {index}: game marked done; the participant now sees the questionnaire."
 RESPONSE_EXCLUDED = "Response excluded: {reason}"
 RESPONSE_RESTORED = "Response counts again: {reason}"
+ERASED = "Participant {code} was erased: sessions, events, answers, demographics, panel id and link are gone."
+ERASE_CONFIRM = "Nothing was erased: type the participant code {code} to confirm the erasure."
 
 
 
@@ -106,4 +109,22 @@ def session_game_done(request: HttpRequest, slug: str, code: str, index: int) ->
         messages.error(request, exc.message)
     else:
         messages.success(request, GAME_MARKED_DONE.format(index=index))
+    return redirect("dashboard:participant_detail", slug=slug, code=code)
+
+
+@require_POST
+@roles.role_required(roles.can_design)
+def participant_erase(request: HttpRequest, slug: str, code: str) -> HttpResponse:
+    """Erase a participant on request, once the code is typed to confirm (researchers only; audited)."""
+    study = study_or_404(slug)
+    participant = _participant(study, code)
+    if request.POST.get("confirm", "").strip() != participant.code:
+        messages.error(request, ERASE_CONFIRM.format(code=participant.code))
+        return redirect("dashboard:participant_detail", slug=slug, code=code)
+    try:
+        erase_service(participant=participant, actor=request.user)
+    except StudyError as exc:
+        messages.error(request, exc.message)
+    else:
+        messages.success(request, ERASED.format(code=participant.code))
     return redirect("dashboard:participant_detail", slug=slug, code=code)

@@ -110,6 +110,7 @@ MATRIX: list[Cell] = [
     Cell("participant_list", "get", _study, EVERYONE),
     Cell("participant_enroll", "post", _study, RESEARCHERS, lambda w: {"code": "Z7"}),
     Cell("participant_link_reveal", "post", _done, RESEARCHERS),
+    Cell("participant_erase", "post", _done, RESEARCHERS, lambda w: {"confirm": w.done.code}),
     Cell("monitor", "get", lambda w: [], EVERYONE),
     Cell("monitor_session", "get", lambda w: [w.running.sessions.get(index=1).pk], EVERYONE),
     Cell("participant_detail", "get", _done, EVERYONE),

@@ -38,7 +38,8 @@ def _iso(value: datetime | None) -> str:
 
 
 def _participants(study: Study, options: ExportOptions) -> QuerySet[Participant]:
-    qs = study.participants.select_related("condition").order_by("created_at", "id")
+    qs = (study.participants.exclude(status=Participant.Status.ERASED)
+          .select_related("condition").order_by("created_at", "id"))
     return qs if options.include_pilot else qs.filter(pilot=False)
 
 
