@@ -117,3 +117,10 @@ def test_erased_job_files_are_only_the_studys(study, researcher, tmp_path):
     foreign = _job(other, researcher, {"scores_wide.csv": b"participant\nP001\n"})
     participant_erase(participant=study.participants.get(code="P001"), actor=researcher)
     assert jobs.job_dir(foreign).exists() and Path(jobs.job_dir(foreign) / "scores_wide.csv").exists()
+
+
+def test_an_erased_participants_old_link_leads_nowhere(client, study, researcher):
+    p = study.participants.get(code="P004")
+    assert client.get(reverse("participant:entry", args=[p.token])).status_code in (200, 302)
+    participant_erase(participant=p, actor=researcher)
+    assert client.get(reverse("participant:entry", args=[p.token])).status_code == 404

@@ -112,3 +112,12 @@ def test_the_study_page_shows_the_retention_period(client, researcher, paper_stu
     client.force_login(researcher)
     page = client.get(reverse("dashboard:study_detail", args=["paper"])).content.decode()
     assert "kept 90 days after a participation ends" in page and "purge_study paper" in page
+
+
+def test_a_purged_participants_old_link_leads_nowhere(client, study):
+    p = study.participants.get(code="P001")
+    old = p.token  # (opening it now would count as activity and restart the retention clock)
+    _run("paper")
+    p.refresh_from_db()
+    assert p.token != old and client.get(reverse("participant:entry", args=[p.token])).status_code == 302
+    assert client.get(reverse("participant:entry", args=[old])).status_code == 404
