@@ -34,6 +34,16 @@
     box.dataset.outcome = done ? (passed ? "passed" : "failed") : "pending";
   }
 
+  /* The camera is the participant's choice: refusing it ends nothing, the robot then simply does
+     not see them (its perception falls back to the default or the experimenter). */
+  function skipCamera() {
+    mark("webcam", true);
+    var row = box.querySelector('[data-check="webcam"]');
+    row.dataset.state = "declined";
+    row.querySelector("[data-state-text]").textContent = box.dataset.declinedText;
+    row.querySelector("[data-why]").hidden = false;
+  }
+
   function webgl() {
     try {
       var c = document.createElement("canvas");
@@ -60,12 +70,14 @@
     });
   }
   if (needsCamera) {
+    var skip = box.querySelector("[data-skip-camera]");
+    if (skip) { skip.addEventListener("click", skipCamera); }
     box.querySelector("[data-ask-camera]").addEventListener("click", function () {
-      if (!navigator.mediaDevices || !navigator.mediaDevices.getUserMedia) { mark("webcam", false); return; }
+      if (!navigator.mediaDevices || !navigator.mediaDevices.getUserMedia) { skipCamera(); return; }
       navigator.mediaDevices.getUserMedia({ video: true }).then(function (stream) {
         stream.getTracks().forEach(function (t) { t.stop(); });
         mark("webcam", true);
-      }, function () { mark("webcam", false); });
+      }, function () { skipCamera(); });
     });
   }
   settle();

@@ -64,7 +64,8 @@ def test_a_small_window_fails_the_check_and_offers_the_screen_out_ending(live_st
     assert page.locator('[data-check="screen"] [data-why]').is_visible()
     page.click("[data-play-sound]")
     page.click("[data-heard] button[value=no]")
-    page.click("[data-ask-camera]")
+    page.click("[data-skip-camera]")  # refusing the camera is allowed: the screen and the sound fail here
+    assert page.locator('[data-check="webcam"]').get_attribute("data-state") == "declined"
     page.wait_for_selector('[data-device-check][data-outcome="failed"]')
     assert page.locator("[data-consent] button[value=agree]").is_disabled()
     shots(page, "join-device-check-failed")
