@@ -102,3 +102,11 @@ async def play_reconnecting(live: LiveStack, token: str, *, fault_at_turn: int |
             await asyncio.sleep(min(10.0, 0.5 * 2 ** retry))
             retry += 1
     raise AssertionError(f"the game did not end within {timeout:.0f} s: {state}")
+
+
+def visible_seqs(data: dict) -> list[int]:
+    """The stored events' seqs a participant's page receives: its projection (hidden kinds leave gaps)."""
+    from studyapp.live.projection import participant_event
+
+    return [seq for seq, _, kind, payload in data["events"]
+            if participant_event({"seq": seq, "kind": kind, "payload": payload}) is not None]

@@ -13,7 +13,7 @@ import asyncio
 
 import pytest
 
-from tests.faults.conftest import FAULT_PLAN, child, kill, play_reconnecting
+from tests.faults.conftest import FAULT_PLAN, child, kill, play_reconnecting, visible_seqs
 from tests.integration.test_live_session import enroll, play, stored
 from tests.stacks import wait_for
 
@@ -37,7 +37,8 @@ def test_daphne_restarted_mid_game_the_page_reconnects_and_the_game_goes_on(faul
     data = stored(faulty, who["session"])
     assert data["status"] == "questionnaire" and data["attempt"] == 1
     # what the page holds is exactly the stored record: nothing lost across the restart, nothing twice
-    assert [e["seq"] for e in seen["events"]] == _contiguous(data)
+    _contiguous(data)
+    assert [e["seq"] for e in seen["events"]] == visible_seqs(data)  # the page holds its projection, whole
     assert [k for _, _, k, _ in data["events"]].count("end") == 1
 
 

@@ -12,7 +12,7 @@ import time
 import httpx
 import pytest
 
-from tests.faults.conftest import play_reconnecting
+from tests.faults.conftest import play_reconnecting, visible_seqs
 from tests.integration.test_live_session import enroll, stored
 
 pytestmark = pytest.mark.integration
@@ -63,4 +63,5 @@ def test_a_locked_database_gives_no_500s_and_loses_nothing(faulty):
     data = stored(faulty, who["session"])
     assert data["status"] == "questionnaire" and data["attempt"] == 1
     seqs = [s for s, *_ in data["events"]]
-    assert seqs == list(range(1, len(seqs) + 1)) == [e["seq"] for e in seen["events"]]
+    assert seqs == list(range(1, len(seqs) + 1))
+    assert [e["seq"] for e in seen["events"]] == visible_seqs(data)  # the page holds its projection, whole

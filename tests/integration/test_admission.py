@@ -58,7 +58,9 @@ def test_the_second_participant_waits_and_starts_by_itself(one_slot):
     waiting, one, started = asyncio.run(scenario())
     assert waiting["type"] == "waiting" and waiting["place"] == 1 and waiting["expected_wait_s"] > 0
     assert one["events"][-1]["payload"]["status"] == "questionnaire"
-    assert started["payload"]["by"] == "participant"
+    assert "by" not in started["payload"]  # blinded: the page learns it runs, not who started it
     two = asyncio.run(play(live, second["token"], start=False))
+    runs = [p for _, _, k, p in stored(live, second["session"])["events"] if k == "status" and p["status"] == "running"]
+    assert runs[0]["by"] == "participant"  # started by itself for the participant, nobody pressed anything
     assert two["events"][-1]["payload"]["status"] == "questionnaire"
     assert stored(live, second["session"])["status"] == "questionnaire"
