@@ -31,6 +31,7 @@ from studyapp.errors import StudyError
 from studyapp.journey import consent as participant_services
 from studyapp.journey.activity import participant_seen
 from studyapp.journey.endings import EndingKind, ending_for
+from studyapp.journey.erasure import participant_erase
 from studyapp.journey.position import Position, Step, participant_position
 from studyapp.journey.selectors import participant_by_token
 from studyapp.journey.withdrawal import participant_withdraw
@@ -299,9 +300,20 @@ def withdraw(request: HttpRequest, participant: Participant) -> HttpResponse:
             participant = participant_withdraw(participant=participant)
         except StudyError:
             pass  # ended meanwhile (another tab): the position below shows where they are
+        if request.POST.get("erase") == "1" and participant.status == Participant.Status.WITHDRAWN:
+            return _erase_on_withdrawal(request, participant)
         return _go(participant, participant_position(participant=participant))
     return render(request, "studyapp/participant/withdraw.html",
                   _context(participant, position, back_url=step_url(participant, position)))
+
+
+def _erase_on_withdrawal(request: HttpRequest, participant: Participant) -> HttpResponse:
+    """The participant asked for what was recorded to be erased too: their link dies with it, so the
+    goodbye is shown here, not at the link."""
+    participant_erase(participant=participant, actor=participant_services.participant_actor(participant))
+    ending = ending_for(study=participant.study, kind=EndingKind.WITHDRAWN)
+    return render(request, "studyapp/participant/ending.html",
+                  {"study": participant.study, "ending": ending, "erased": True})
 
 
 @require_GET

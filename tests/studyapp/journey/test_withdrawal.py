@@ -119,3 +119,19 @@ def test_withdraw_asks_first_then_ends_and_a_second_post_changes_nothing(study):
         assert resp.status_code == 302 and resp["Location"] == reverse("participant:thanks", args=[p.token])
     thanks = _page(client, reverse("participant:thanks", args=[p.token]))
     assert "Your participation has ended" in thanks and "/withdraw/" not in thanks
+
+
+def test_withdrawing_can_erase_what_was_recorded(study):
+    client = Client()
+    p = _active(study)
+    session_start(session=p.sessions.get(index=1))
+    url = reverse("participant:withdraw", args=[p.token])
+    assert 'id="withdraw-erase"' in client.get(url).content.decode()
+    done = client.post(url, {"erase": "1"})
+    assert done.status_code == 200 and "data-erased" in done.content.decode()
+    p.refresh_from_db()
+    assert p.status == Participant.Status.ERASED and p.age is None and not p.sessions.exists()
+    assert list(AuditEntry.objects.filter(target=p.code).values_list("action", flat=True).order_by("id"))[-2:] == [
+        "participant_withdraw", "participant_erase"]
+    assert client.get(url).status_code == 404  # the old link died with the data
+    assert services.participant_enroll(study=study).schedule_row is not None  # the row went to a replacement
