@@ -53,6 +53,7 @@ class _LiveBase(AsyncJsonWebsocketConsumer):
     """Shared plumbing: join the session group, replay stored events, relay group messages."""
 
     session_id: int | None = None
+    last_sent_seq: int = 0  # the newest stored event this socket has passed on (live or replayed)
 
     def _event_view(self, envelope: dict[str, Any]) -> dict[str, Any] | None:
         """What this listener may see of a stored event (experimenters: all of it)."""
@@ -80,6 +81,8 @@ class _LiveBase(AsyncJsonWebsocketConsumer):
                                                                           after_seq=after)
         for event in events:
             await self._send_view(self._event_view(event))
+        if events:
+            self.last_sent_seq = max(self.last_sent_seq, int(events[-1]["seq"]))
         await self.send_json({"type": "synced", "last_seq": events[-1]["seq"] if events else after})
 
     async def _send_view(self, view: dict[str, Any] | None) -> None:
@@ -87,8 +90,15 @@ class _LiveBase(AsyncJsonWebsocketConsumer):
             await self.send_json(view)
 
     async def session_event(self, message: dict[str, Any]) -> None:
-        """A stored event from the worker or a service."""
-        await self._send_view(self._event_view(message["event"]))
+        """A stored event from the worker or a service; one the replay already sent is not sent twice
+        (an event stored while the replay read the database arrives both ways)."""
+        event = message["event"]
+        seq = event.get("seq")
+        if isinstance(seq, int):
+            if seq <= self.last_sent_seq:
+                return
+            self.last_sent_seq = seq
+        await self._send_view(self._event_view(event))
 
     async def session_notice(self, message: dict[str, Any]) -> None:
         """A transient notice (a refused click, …)."""

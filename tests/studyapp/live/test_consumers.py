@@ -164,3 +164,22 @@ async def test_an_observer_posting_any_control_is_refused_and_nothing_is_written
     await comm.disconnect()
     assert await sync_to_async(_written)(session.pk) == before
     assert live_state.pop_controls(session.pk) == [] and sent == []
+
+
+def test_an_event_the_replay_already_sent_is_not_sent_twice():
+    """An event stored while the replay read the database reaches the socket both ways: once is enough."""
+    import asyncio
+
+    from studyapp.live.consumers import MonitorSessionConsumer
+
+    consumer = MonitorSessionConsumer()
+    sent: list[dict] = []
+
+    async def send_json(message: dict) -> None:
+        sent.append(message)
+
+    consumer.send_json = send_json  # type: ignore[method-assign]
+    consumer.last_sent_seq = 3  # what the replay passed on
+    for seq in (2, 3, 4, 4, 5):
+        asyncio.run(consumer.session_event({"event": {"type": "event", "seq": seq, "kind": "turn", "payload": {}}}))
+    assert [m["seq"] for m in sent] == [4, 5]
