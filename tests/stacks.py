@@ -110,13 +110,7 @@ def wait_for(predicate: Callable[[], Any], timeout: float, step: float = 0.25) -
 def module_stack(var: Path, **kwargs: Any) -> Iterator[LiveStack]:
     """``private_stack`` with this process's ``PERSONALAB_VAR_DIR`` pointing at its var/ meanwhile
     (tests that import the app's helpers read it), restored afterwards."""
-    old = os.environ.get("PERSONALAB_VAR_DIR")
-    os.environ["PERSONALAB_VAR_DIR"] = str(var)
-    try:
-        with private_stack(var, **kwargs) as stack:
-            yield stack
-    finally:
-        if old is None:
-            os.environ.pop("PERSONALAB_VAR_DIR", None)
-        else:
-            os.environ["PERSONALAB_VAR_DIR"] = old
+    from studyapp.infra.config import var_dir_env
+
+    with var_dir_env(var), private_stack(var, **kwargs) as stack:
+        yield stack

@@ -249,25 +249,21 @@ async def _listen_latencies(port: int, who: dict[str, Any], env: dict[str, str],
 
 def bench_event_latency(*, events: int = 200, gap_s: float = 0.02) -> float:
     """p95 ms from ``event_record`` (worker side, its own process) to the participant websocket."""
+    from studyapp.infra.config import var_dir_env
     from studyapp.infra.stack import Stack
 
     var = Path(tempfile.mkdtemp(prefix="personalab-bench-"))
     env = _bench_env(var)
-    old = os.environ.get("PERSONALAB_VAR_DIR")
-    os.environ["PERSONALAB_VAR_DIR"] = str(var)
     stack = Stack(env=env, log_dir=var / "logs")
-    try:
-        port = _start_stack(stack, env)
-        who = _run_django(_SETUP, env)
-        latencies = asyncio.run(_listen_latencies(port, who, env, events=events, gap_s=gap_s))
-        warm = latencies[5:] or latencies  # the first few include connection set-up
-        return round(percentile(warm, 0.95), 1)
-    finally:
-        stack.stop()
-        if old is None:
-            os.environ.pop("PERSONALAB_VAR_DIR", None)
-        else:
-            os.environ["PERSONALAB_VAR_DIR"] = old
+    with var_dir_env(var):
+        try:
+            port = _start_stack(stack, env)
+            who = _run_django(_SETUP, env)
+            latencies = asyncio.run(_listen_latencies(port, who, env, events=events, gap_s=gap_s))
+            warm = latencies[5:] or latencies  # the first few include connection set-up
+            return round(percentile(warm, 0.95), 1)
+        finally:
+            stack.stop()
 
 
 def run_bench(quick: bool = False) -> dict[str, float]:

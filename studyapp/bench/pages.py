@@ -17,7 +17,7 @@ import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
-from studyapp.infra.config import BASE_DIR
+from studyapp.infra.config import BASE_DIR, var_dir_env
 
 USERS = 50
 
@@ -49,20 +49,15 @@ def private_stack(*prepare: str) -> Iterator[tuple[str, object, Callable[..., ob
             return json.loads(manage("-m", *args).strip().splitlines()[-1])
 
         prepared = module(*prepare)
-        saved = os.environ.get("PERSONALAB_VAR_DIR")
-        os.environ["PERSONALAB_VAR_DIR"] = tmp
         stack = Stack(env=env, log_dir=Path(tmp) / "logs")
-        try:
-            stack.start_redis()
-            port = _free_port()
-            stack.start_daphne(port=port)
-            yield f"http://127.0.0.1:{port}", prepared, module
-        finally:
-            stack.stop()
-            if saved is None:
-                os.environ.pop("PERSONALAB_VAR_DIR", None)
-            else:
-                os.environ["PERSONALAB_VAR_DIR"] = saved
+        with var_dir_env(tmp):
+            try:
+                stack.start_redis()
+                port = _free_port()
+                stack.start_daphne(port=port)
+                yield f"http://127.0.0.1:{port}", prepared, module
+            finally:
+                stack.stop()
 
 
 def run_bench(quick: bool = False) -> dict[str, float]:

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import logging
 import os
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -110,3 +111,18 @@ def viewer_address(env: Mapping[str, str] | None = None) -> ViewerAddress:
             "PERSONALAB_VIEWER_BIND=%s without PERSONALAB_VIEWER_HOST: the web server will reach this worker's "
             "3D views as %r; set PERSONALAB_VIEWER_HOST if it knows this machine by another name", bind, advertise)
     return ViewerAddress(bind=bind, advertise=advertise)
+
+
+@contextmanager
+def var_dir_env(path: Path | str) -> Iterator[None]:
+    """This process's ``PERSONALAB_VAR_DIR`` points at ``path`` meanwhile (a private stack's helpers read
+    it), and is restored afterwards, unset if it was unset."""
+    old = os.environ.get("PERSONALAB_VAR_DIR")
+    os.environ["PERSONALAB_VAR_DIR"] = str(path)
+    try:
+        yield
+    finally:
+        if old is None:
+            os.environ.pop("PERSONALAB_VAR_DIR", None)
+        else:
+            os.environ["PERSONALAB_VAR_DIR"] = old

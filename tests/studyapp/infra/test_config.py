@@ -76,3 +76,21 @@ def test_proxy_reaches_the_viewer_at_the_host_the_worker_advertised(upstream: in
     asyncio.run(viewer_proxy.ViewerProxy()(scope, receive, send))
     assert sent[0]["status"] == 200
     assert sent[1]["body"] == f"viser at localhost:{upstream}/index.html".encode()
+
+
+def test_var_dir_env_points_at_a_private_var_and_restores(monkeypatch, tmp_path):
+    import os
+
+    from studyapp.infra.config import var_dir_env
+
+    monkeypatch.delenv("PERSONALAB_VAR_DIR", raising=False)
+    with var_dir_env(tmp_path):
+        assert os.environ["PERSONALAB_VAR_DIR"] == str(tmp_path)
+    assert "PERSONALAB_VAR_DIR" not in os.environ
+    monkeypatch.setenv("PERSONALAB_VAR_DIR", "/elsewhere")
+    try:
+        with var_dir_env(tmp_path):
+            raise RuntimeError
+    except RuntimeError:
+        pass
+    assert os.environ["PERSONALAB_VAR_DIR"] == "/elsewhere"
