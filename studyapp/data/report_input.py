@@ -15,7 +15,14 @@ import pandas as pd
 
 from studyapp.data.analysis import ReportInput
 from studyapp.data.export import codebook
-from studyapp.data.export.rows import ExportOptions, codes_rows, responses_long_rows, scores_wide_rows
+from studyapp.data.export.rows import (
+    ExportOptions,
+    behaviour_rows,
+    codes_rows,
+    paths_rows,
+    responses_long_rows,
+    scores_wide_rows,
+)
 from studyapp.models import Study
 
 Rows = Callable[[Study, ExportOptions], Iterable[Mapping[str, Any]]]
@@ -53,7 +60,8 @@ def report_options(*, include_pilot: bool) -> ExportOptions:
 
 def report_input(*, study: Study, include_pilot: bool = False, include_dropouts: bool = False,
                  min_theme_count: int = 5) -> ReportInput:
-    """scores_wide, responses_long and codes of a study, in the schema of studyapp.data.analysis.schema."""
+    """scores_wide, responses_long, codes, behaviour and paths of a study, in the schema of
+    studyapp.data.analysis.schema."""
     options = report_options(include_pilot=include_pilot)
     codes = frame_of(codes_rows, "codes.csv", study, options)
     return ReportInput(
@@ -66,4 +74,6 @@ def report_input(*, study: Study, include_pilot: bool = False, include_dropouts:
         include_dropouts=include_dropouts,
         min_theme_count=min_theme_count,
         design={"pole_rule": study.pole_rule, "memory_persistence": study.memory_persistence},
+        behaviour=frame_of(behaviour_rows, "behaviour.csv", study, options),
+        paths=frame_of(paths_rows, "paths.csv", study, options),
     )

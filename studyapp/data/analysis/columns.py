@@ -56,5 +56,11 @@ COLUMN_DOCS: Mapping[str, str] = {
     "analysed_sessions": "sessions entering the statistics",
     "pilot_sessions": "pilot sessions included (only with --include-pilot)",
     "pilot_left_out": "pilot sessions left out of the report",
+    "measure": "behaviour measure of the manipulation check (behaviour.csv; e.g. peak_speed in m/s, "
+               "straightness = carry length / direct distance, n_* counts per session)",
+    "cohens_d": "Cohen's d, (mean G2 - mean G1) / pooled SD (n - 1): > 0 when the high pole shows more",
+    "expected": "the difference the design intends (e.g. HE > LE); empty when none is designed",
+    "expressed": "yes: Holm p < .05 in the designed direction; opposite: significant the other way; "
+                 "no: not significant; empty: no designed difference or not testable",
     "dropouts_left_out": "sessions of participants who dropped out, left out of the report (completers only)",
 }

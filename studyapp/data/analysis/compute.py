@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import pandas as pd
 
+from studyapp.data.analysis.manipulation import behaviour_sessions, manipulation_table
 from studyapp.data.analysis.reliability import reliability_table
 from studyapp.data.analysis.sample import analysed, in_scope, sample_table
 from studyapp.data.analysis.schema import ReportInput
@@ -27,6 +28,7 @@ TABLE_FILES: tuple[tuple[str, str], ...] = (
     ("table4", "table4_anova"),
     ("table5", "table5_cross"),
     ("table6", "table6_themes"),
+    ("manipulation", "manipulation_check"),
 )
 
 
@@ -41,6 +43,7 @@ class ReportTables:
     table4: pd.DataFrame
     table5: pd.DataFrame
     table6: pd.DataFrame
+    manipulation: pd.DataFrame
     sessions: pd.DataFrame
 
     def named(self) -> Iterator[tuple[str, pd.DataFrame]]:
@@ -60,5 +63,6 @@ def compute_tables(data: ReportInput) -> ReportTables:
         table4=table4_anova(sessions),
         table5=table5_cross(sessions),
         table6=table6_themes(sessions, data.codes, min_count=data.min_theme_count),
+        manipulation=manipulation_table(behaviour_sessions(data.behaviour, sessions)),
         sessions=sessions,
     )

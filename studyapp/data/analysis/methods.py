@@ -127,6 +127,16 @@ def dropout_sentence(total: pd.Series, *, include_dropouts: bool) -> str:
             f"{'was' if n_drop == 1 else 'were'} left out (completers only).")
 
 
+MANIPULATION_METHODS = (
+    "Manipulation check. What the robot did was measured from the stored record of each session (the "
+    "end effector's path at 20 Hz and the executed actions): peak and mean speed, pre- and post-grasp "
+    "height and straightness of its placements, and counts of actions, motivational actions by pole, "
+    "replacements, wrong placements and verbal actions, and speech volume; these were compared between "
+    "the low and the high pole of each trait with two-sided Mann–Whitney U tests per condition and "
+    "pooled (rank-biserial correlation and Cohen's d; Holm within the check). "
+)
+
+
 def methods_paragraph(tables: ReportTables, versions: dict[str, str], *,
                       include_pilot: bool, min_theme_count: int, design: Mapping[str, str] | None = None,
                       include_dropouts: bool = False) -> str:
@@ -157,7 +167,8 @@ def methods_paragraph(tables: ReportTables, versions: dict[str, str], *,
         f"changed the perception of each pole (Table 4, η²). Open answers were coded "
         f"thematically; codes were counted per pole and condition, each code cancelled against "
         f"its opposite, and themes with at least {min_theme_count} remaining occurrences are "
-        f"listed (Table 6). Computed with Python {versions.get('python')}, scipy "
+        f"listed (Table 6). {MANIPULATION_METHODS if not tables.manipulation.empty else ''}"
+        f"Computed with Python {versions.get('python')}, scipy "
         f"{versions.get('scipy')}, pingouin {versions.get('pingouin')} and statsmodels "
         f"{versions.get('statsmodels')}."
     ).replace("  ", " ")

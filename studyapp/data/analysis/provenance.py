@@ -14,7 +14,9 @@ from importlib import metadata
 import pandas as pd
 
 from studyapp.data.analysis.schema import (
+    BEHAVIOUR_COLUMNS,
     CODES_COLUMNS,
+    PATHS_COLUMNS,
     RESPONSES_LONG_COLUMNS,
     SCORES_WIDE_COLUMNS,
     ReportInput,
@@ -35,12 +37,17 @@ def _canonical_csv(frame: pd.DataFrame | None, columns: tuple[str, ...]) -> byte
 
 
 def data_hash(data: ReportInput) -> str:
-    """sha256 of the three input frames in canonical CSV form."""
+    """sha256 of the input frames in canonical CSV form (behaviour and paths only when present, so the
+    hash of data without them is what it always was)."""
     digest = hashlib.sha256()
+    optional = [(name, frame, cols) for name, frame, cols in (
+        ("behaviour", data.behaviour, BEHAVIOUR_COLUMNS), ("paths", data.paths, PATHS_COLUMNS))
+        if frame is not None]
     for name, frame, cols in (
         ("scores_wide", data.scores_wide, SCORES_WIDE_COLUMNS),
         ("responses_long", data.responses_long, RESPONSES_LONG_COLUMNS),
         ("codes", data.codes, CODES_COLUMNS),
+        *optional,
     ):
         digest.update(f"--{name}--\n".encode())
         digest.update(_canonical_csv(frame, cols))

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import pandas as pd
 
+from studyapp.data.analysis import manipulation_text
 from studyapp.data.analysis.compute import ReportTables
 
 CSS = """
@@ -141,4 +142,6 @@ def sections_for(tables: ReportTables, *, paired_note: str, min_theme_count: int
                 f"Codes counted once per answer, per pole and condition; each code cancelled "
                 f"one for one against its opposite (n_net); themes with n_net >= "
                 f"{min_theme_count}.", tables.table6),
+        Section("manipulation_check", manipulation_text.TITLE, manipulation_text.caption(tables.manipulation),
+                tables.manipulation),
     ]

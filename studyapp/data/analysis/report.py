@@ -18,7 +18,10 @@ from studyapp.data.analysis.columns import COLUMN_DOCS
 from studyapp.data.analysis.compute import ReportTables, compute_tables
 from studyapp.data.analysis.csv_cells import neutralise_frame
 from studyapp.data.analysis.figures import boxplot_figure, png_bytes
+from studyapp.data.analysis.manipulation_text import summary_sentence
 from studyapp.data.analysis.methods import methods_paragraph, results_sentences
+from studyapp.data.analysis.path_figure import CAPTION as PATH_CAPTION
+from studyapp.data.analysis.path_figure import PATH_FIGURE_NAME, path_figure
 from studyapp.data.analysis.provenance import data_hash, software_versions
 from studyapp.data.analysis.render_html import Section, render_html, sections_for
 from studyapp.data.analysis.render_pdf import render_pdf
@@ -109,7 +112,7 @@ def _report_text(data: ReportInput, tables: ReportTables, digest: str,
         methods=methods_paragraph(tables, versions, include_pilot=data.include_pilot,
                                   min_theme_count=data.min_theme_count, design=data.design,
                                   include_dropouts=data.include_dropouts),
-        results=results_sentences(tables) + [PAIRED_TEST_NOTE],
+        results=results_sentences(tables) + [summary_sentence(tables.manipulation), PAIRED_TEST_NOTE],
         sections=sections_for(tables, paired_note=PAIRED_TEST_NOTE,
                               min_theme_count=data.min_theme_count),
         footer={
@@ -123,23 +126,24 @@ def _report_text(data: ReportInput, tables: ReportTables, digest: str,
     )
 
 
-def _write_html(text: _ReportText, png: bytes, tables: ReportTables, out_dir: Path) -> Path:
-    """report.html, self-contained: the figure goes in inline as PNG bytes."""
+def _write_html(text: _ReportText, pngs: dict[str, bytes], tables: ReportTables, out_dir: Path) -> Path:
+    """report.html, self-contained: the figures go in inline as PNG bytes."""
     html_path = out_dir / HTML_NAME
+    captions = {"figure_boxplots": BOXPLOT_CAPTION, "figure_paths": PATH_CAPTION}
     html_path.write_text(
-        render_html(title=text.title, methods=text.methods, results=text.results,
-                    sections=text.sections, figures={"figure_boxplots": (BOXPLOT_CAPTION, png)},
+        render_html(title=text.title, methods=text.methods, results=text.results, sections=text.sections,
+                    figures={name: (captions[name], png) for name, png in pngs.items()},
                     footer=text.footer, glossary=glossary(tables)),
         encoding="utf-8",
     )
     return html_path
 
 
-def _write_pdf(text: _ReportText, fig: Figure, out_dir: Path) -> Path:
-    """report.pdf; takes the matplotlib figure itself so the PDF keeps it as vector graphics."""
+def _write_pdf(text: _ReportText, figs: dict[str, Figure], out_dir: Path) -> Path:
+    """report.pdf; takes the matplotlib figures themselves so the PDF keeps them as vector graphics."""
     pdf_path = out_dir / PDF_NAME
     render_pdf(pdf_path, title=text.title, methods=text.methods, results=text.results,
-               sections=text.sections, figures={"figure_boxplots": fig}, footer=text.footer)
+               sections=text.sections, figures=figs, footer=text.footer)
     return pdf_path
 
 
@@ -163,19 +167,21 @@ def generate_report(
     watch.lap("csv")
 
     report(0.45, "drawing figures")
-    fig = boxplot_figure(tables.sessions, seed=data.seed)
-    png = png_bytes(fig)
-    (out_dir / BOXPLOT_NAME).write_bytes(png)
-    files.append(out_dir / BOXPLOT_NAME)
+    figs = {"figure_boxplots": boxplot_figure(tables.sessions, seed=data.seed),
+            "figure_paths": path_figure(data.paths, tables.sessions)}
+    pngs = {name: png_bytes(fig) for name, fig in figs.items()}
+    for name, file in (("figure_boxplots", BOXPLOT_NAME), ("figure_paths", PATH_FIGURE_NAME)):
+        (out_dir / file).write_bytes(pngs[name])
+        files.append(out_dir / file)
     watch.lap("figures")
 
     report(0.6, "writing report.html")
     text = _report_text(data, tables, digest, versions)
-    files.append(_write_html(text, png, tables, out_dir))
+    files.append(_write_html(text, pngs, tables, out_dir))
     watch.lap("html")
 
     report(0.75, "writing report.pdf")
-    files.append(_write_pdf(text, fig, out_dir))
+    files.append(_write_pdf(text, figs, out_dir))
     watch.lap("pdf")
 
     timings = watch.finish()

@@ -36,6 +36,17 @@ position (shown order), value (raw answer 1–5, *not* reverse-keyed).
 ``codes`` (optional) — one row per code assigned to an open answer: participant,
 session_index, code, opposite (the code's opposite in the study codebook, or empty);
 an optional ``category`` column (e.g. "Human feelings", "Robot perception") is kept.
+
+``behaviour`` (optional) — one row per played session (the export's ``behaviour.csv``): the
+session key, the measures of what the robot did (``studyapp/data/behaviour.py``; among them
+peak_speed, mean_speed, pre_grasp_height, post_grasp_height, straightness, n_actions,
+n_motivational_<pole>, n_replacements, n_wrong_placements, n_verbal, speech_volume); empty
+cells are missing measures (the text board records no path).
+
+``paths`` (optional) — the robot's placements as recorded (the export's ``paths.csv``): one row
+per resampled point: participant, session_index, placement (1.. in the session), action, pole
+(the pole the action expressed), phase (``approach`` to the grasp, ``carry`` to the release),
+progress (0–1 within the phase), x, y, z (metres, the end effector in the simulation's world frame).
 """
 
 from __future__ import annotations
@@ -77,6 +88,10 @@ RESPONSES_LONG_COLUMNS: tuple[str, ...] = (
     "value",
 )
 CODES_COLUMNS: tuple[str, ...] = ("participant", "session_index", "code", "opposite")
+BEHAVIOUR_COLUMNS: tuple[str, ...] = ("participant", "session_index")
+PATHS_COLUMNS: tuple[str, ...] = (
+    "participant", "session_index", "placement", "action", "pole", "phase", "progress", "x", "y", "z",
+)
 SESSION_KEY: tuple[str, str] = ("participant", "session_index")
 
 CONDITIONS: tuple[str, ...] = ("not_speaking", "speaking")
@@ -118,6 +133,7 @@ class ReportInput:
 
     ``seed`` is the study's seed (shown in the footer; also seeds the plot jitter).
     ``scales`` maps each reported scale to its (item, reverse-keyed) pairs.
+    ``behaviour`` and ``paths`` feed the manipulation check; None when the study recorded none.
     ``design`` names the study's robot design choices the methods paragraph states
     (``pole_rule``: weighted|catalogue, ``memory_persistence``: participant|session); empty
     when unknown (an export folder from before they were recorded).
@@ -135,6 +151,8 @@ class ReportInput:
         default_factory=lambda: dict(BFI10_SCALES)
     )
     design: Mapping[str, str] = field(default_factory=dict)
+    behaviour: pd.DataFrame | None = None
+    paths: pd.DataFrame | None = None
 
     def __post_init__(self) -> None:
         validate_input(self)
@@ -154,6 +172,10 @@ def validate_input(data: ReportInput) -> None:
     _require(data.responses_long, "responses_long", RESPONSES_LONG_COLUMNS)
     if data.codes is not None:
         _require(data.codes, "codes", CODES_COLUMNS)
+    if data.behaviour is not None:
+        _require(data.behaviour, "behaviour", BEHAVIOUR_COLUMNS)
+    if data.paths is not None:
+        _require(data.paths, "paths", PATHS_COLUMNS)
     scores = data.scores_wide
     dup = scores.duplicated(list(SESSION_KEY), keep=False)
     if dup.any():

@@ -20,6 +20,7 @@ Conventions
   R's defaults); ``rbc`` is the matched-pairs
   rank-biserial correlation (pingouin), positive when G2 tends to be higher.
 * One-way ANOVA via pingouin; for one factor eta² equals partial eta².
+* Cohen's d via pingouin (pooled SD, n − 1), positive when G2 tends to be higher.
 """
 
 from __future__ import annotations
@@ -225,3 +226,16 @@ def spearman_brown(items: pd.DataFrame) -> float:
         warnings.simplefilter("ignore", RuntimeWarning)
         alpha, _ = pg.cronbach_alpha(data=z, nan_policy="listwise")
     return float(alpha)
+
+
+def cohens_d(g1: Sequence[float] | np.ndarray | pd.Series,
+             g2: Sequence[float] | np.ndarray | pd.Series) -> float:
+    """Cohen's d with the pooled SD (n − 1), positive when G2 is higher; NaN when it cannot be formed.
+
+    Reported beside the rank-biserial correlation (which equals Cliff's delta) so a reader
+    can compare behaviour differences with the parametric effect sizes of other studies.
+    """
+    a, b = _clean(g1), _clean(g2)
+    if a.size < 2 or b.size < 2 or (np.var(a) == 0 and np.var(b) == 0):
+        return NAN
+    return float(pg.compute_effsize(b, a, paired=False, eftype="cohen"))

@@ -137,6 +137,21 @@ FILES: Mapping[str, list[Column]] = {
         _c("style_tags", "string", "'Tag:count' joined by ';', most used first",
            "Language-style tags of the verbal actions"),
     ],
+    "paths.csv": [
+        PARTICIPANT, SESSION_INDEX,
+        _c("placement", "integer", "1..k", "The robot's k-th placement with a stored path in the session"),
+        _c("action", "string", "pick_place_precise, pick_place_wrong, replace_human",
+           "The placement action whose end-effector path this is"),
+        _c("pole", "string", "HC, LC, HE, LE, HA, LA or empty", "Personality pole the placement expressed"),
+        _c("phase", "string", "approach, carry",
+           "approach: from the action's start to the grasp; carry: from the grasp to the release"),
+        _c("progress", "float", "0..1",
+           "Time within the phase, normalised (each phase resampled to a fixed number of points from the "
+           "stored 20 Hz path, linearly in time)"),
+        _c("x", "float", "m", "End-effector x (the simulation's world frame)"),
+        _c("y", "float", "m", "End-effector y (the simulation's world frame)"),
+        _c("z", "float", "m", "End-effector height (the simulation's world frame)"),
+    ],
     "codes.csv": [
         PARTICIPANT, SESSION_INDEX,
         _c("code", "string", "codes of the study codebook", "Thematic code given to the session's open answer"),

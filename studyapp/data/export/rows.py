@@ -17,6 +17,7 @@ from django.db.models import Prefetch, QuerySet
 
 from questionnaires.models import Answer, Response
 from studyapp.data.behaviour import behaviour_measures, rounded
+from studyapp.data.path_trace import placement_paths, placement_trace
 from studyapp.models import CodeAssignment, Participant, Session, SessionEvent, Study
 
 BFI = "bfi10"
@@ -181,6 +182,19 @@ def behaviour_rows(study: Study, options: ExportOptions) -> Iterator[dict[str, A
         }
 
 
+def paths_rows(study: Study, options: ExportOptions) -> Iterator[dict[str, Any]]:
+    """paths.csv — each placement's recorded end-effector path, resampled (``path_trace``; Fig. 4)."""
+    for s in _sessions(study, options):
+        rows = SessionEvent.objects.filter(session=s, attempt=s.attempt, kind__in=("action", "path"))
+        for n, action, path in placement_paths(rows.order_by("seq").values_list("kind", "payload").iterator()):
+            for phase, progress, x, y, z in placement_trace(path):
+                yield {
+                    "participant": s.participant.code, "session_index": s.index, "placement": n,
+                    "action": path.get("action") or "", "pole": action.get("pole") or "", "phase": phase,
+                    "progress": round(progress, 4), "x": round(x, 4), "y": round(y, 4), "z": round(z, 4),
+                }
+
+
 def codes_rows(study: Study, options: ExportOptions) -> Iterator[dict[str, Any]]:
     """codes.csv — thematic codes given to the open answers of the exported sessions."""
     sessions = {s.pk: s for s, _, _ in _completed(study, options)}
@@ -208,5 +222,6 @@ FILE_ROWS = {
     "scores_wide.csv": scores_wide_rows,
     "events.csv": events_rows,
     "behaviour.csv": behaviour_rows,
+    "paths.csv": paths_rows,
     "codes.csv": codes_rows,
 }

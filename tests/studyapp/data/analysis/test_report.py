@@ -11,6 +11,8 @@ from pathlib import Path
 import pandas as pd
 
 from studyapp.data.analysis.compute import TABLE_FILES
+from studyapp.data.analysis.manipulation_text import NO_DATA
+from studyapp.data.analysis.path_figure import PATH_FIGURE_NAME
 from studyapp.data.analysis.provenance import data_hash
 from studyapp.data.analysis.report import BOXPLOT_NAME, generate_report
 from studyapp.data.analysis.synthetic import SyntheticDesign, make_synthetic_study
@@ -65,7 +67,7 @@ def test_all_files_written_and_timed(report):
     out, result, calls = report
     names = {p.name for p in result.files}
     expected = {f"{stem}.csv" for _, stem in TABLE_FILES} | {
-        "report.html", "report.pdf", BOXPLOT_NAME}
+        "report.html", "report.pdf", BOXPLOT_NAME, PATH_FIGURE_NAME}
     assert names == expected
     assert all((out / n).stat().st_size > 0 for n in names)
     assert set(result.timings) >= {"tables", "figures", "html", "pdf", "total"}
@@ -93,13 +95,15 @@ def test_html_is_self_contained_and_has_every_table(report, study):
     parser = _Collector()
     parser.feed(page)
     for _, stem in TABLE_FILES:
-        assert stem in parser.tables, stem
+        if stem != "manipulation_check":  # the synthetic study records no robot behaviour
+            assert stem in parser.tables, stem
     assert parser.tables["table2_poles"] == list(TABLE2_COLUMNS)
     assert parser.urls == []                       # no link, script, href or external src
-    assert len(parser.images) == 1 and parser.images[0].startswith("data:image/png;base64,")
+    assert len(parser.images) == 2 and all(i.startswith("data:image/png;base64,") for i in parser.images)
     png = base64.b64decode(parser.images[0].split(",", 1)[1])
     assert png == (out / BOXPLOT_NAME).read_bytes() and png.startswith(PNG_MAGIC)
     text = " ".join(parser.text)
+    assert "sec-manipulation_check" in parser.ids and NO_DATA in text  # ... and says so
     assert result.data_hash in text and data_hash(study) == result.data_hash
     assert "seed" in text and str(study.seed) in text
     assert "pingouin" in text and "scipy" in text
