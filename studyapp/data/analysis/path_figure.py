@@ -35,39 +35,44 @@ CAPTION = (
 )
 
 
-def _side(pl: pd.DataFrame) -> tuple[np.ndarray, np.ndarray]:
+Placement = dict[str, np.ndarray]  # carry (bool), progress, x, y, z of one placement, in time order
+
+
+def _side(pl: Placement) -> tuple[np.ndarray, np.ndarray]:
     """(progress 0..2, height above the grasp point) of one placement."""
-    carry = pl[pl["phase"] == "carry"]
-    if carry.empty:
+    if not pl["carry"].any():
         return np.array([]), np.array([])
-    grasp_z = float(carry["z"].iloc[0])
-    x = pl["progress"].to_numpy(float) + (pl["phase"] == "carry").to_numpy(float)
-    return x, pl["z"].to_numpy(float) - grasp_z
+    grasp_z = pl["z"][np.argmax(pl["carry"])]
+    return pl["progress"] + pl["carry"], pl["z"] - grasp_z
 
 
-def _top(pl: pd.DataFrame) -> tuple[np.ndarray, np.ndarray]:
+def _top(pl: Placement) -> tuple[np.ndarray, np.ndarray]:
     """(progress along the grasp→release line, distance from it) of one placement's carry."""
-    carry = pl[pl["phase"] == "carry"]
-    if len(carry) < 2:
+    xy = np.column_stack([pl["x"], pl["y"]])[pl["carry"]]
+    if len(xy) < 2:
         return np.array([]), np.array([])
-    xy = carry[["x", "y"]].to_numpy(float)
     d = xy[-1] - xy[0]
     length = float(np.hypot(*d))
     if length < MIN_CARRY_M:
         return np.array([]), np.array([])
     rel = xy - xy[0]
-    along = rel @ d / length**2
-    return along, np.abs(rel[:, 0] * d[1] - rel[:, 1] * d[0]) / length
+    return rel @ d / length**2, np.abs(rel[:, 0] * d[1] - rel[:, 1] * d[0]) / length
 
 
-def _placements(paths: pd.DataFrame) -> list[pd.DataFrame]:
-    ordered = paths.sort_values([*PLACEMENT_KEY, "phase", "progress"], kind="mergesort")
-    return [pl for _, pl in ordered.groupby(PLACEMENT_KEY, sort=True)]
+def _placements(paths: pd.DataFrame) -> list[Placement]:
+    """Each placement's points as arrays (one sort, then split: pandas per group is slow for thousands)."""
+    ordered = paths.assign(carry=paths["phase"] == "carry").sort_values(
+        [*PLACEMENT_KEY, "carry", "progress"], kind="mergesort")
+    starts = np.flatnonzero(~ordered.duplicated(PLACEMENT_KEY).to_numpy())
+    columns = {"carry": ordered["carry"].to_numpy(bool),
+               **{c: pd.to_numeric(ordered[c], errors="coerce").to_numpy(float) for c in ("progress", "x", "y", "z")}}
+    bounds = [*starts, len(ordered)]
+    return [{c: v[a:b] for c, v in columns.items()} for a, b in zip(bounds, bounds[1:], strict=False)]
 
 
 def _draw_pole(axes: tuple[Axes, Axes], paths: pd.DataFrame, colour: str) -> int:
     """Thin lines for the first sessions' placements, the mean over all on the grid; returns placements."""
-    shown = paths[SESSION_KEY].drop_duplicates().head(SESSIONS_PER_POLE)
+    shown = paths[list(SESSION_KEY)].drop_duplicates().head(SESSIONS_PER_POLE)
     few = paths.merge(shown, on=list(SESSION_KEY))
     views = (_side, _top)
     for ax, view in zip(axes, views, strict=True):
@@ -103,7 +108,7 @@ def path_figure(paths: pd.DataFrame | None, sessions: pd.DataFrame) -> Figure:
         side.axvline(1.0, color="#999999", lw=0.8, ls=":")
         side.set_xlabel("progress (0-1 approach, 1-2 carry)")
         top.set_xlabel("progress along the carry")
-        side.legend(handles=handles, fontsize=8, frameon=False, loc="upper right")
+        side.legend(handles=handles, fontsize=8, frameon=False, loc="best")
         for ax in (side, top):
             ax.grid(alpha=0.3)
     grid[0, 0].set_ylabel("height above grasp (m)")
