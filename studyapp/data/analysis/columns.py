@@ -25,7 +25,8 @@ COLUMN_DOCS: Mapping[str, str] = {
          "with tie and continuity correction, as R; ANOVA: F test)",
     "r": "effect size |Z|/sqrt(N), Z of the tie-corrected normal approximation, N = n1 + n2",
     "rank_biserial": "rank-biserial correlation, > 0 when G2 tends to be rated higher",
-    "p_holm": "p adjusted by Holm's method over all rows of the table",
+    "p_holm": "p adjusted by Holm's method over all rows of the table (manipulation check: over its "
+              "designed contrasts, and apart over the others)",
     "wilcoxon_w": "paired Wilcoxon signed-rank: sum of positive ranks of G2 - G1 over "
                   "participants (R's V)",
     "wilcoxon_p": "two-sided p of the paired Wilcoxon test (zeros dropped, as R)",
@@ -60,7 +61,8 @@ COLUMN_DOCS: Mapping[str, str] = {
                "straightness = carry length / direct distance, n_* counts per session)",
     "cohens_d": "Cohen's d, (mean G2 - mean G1) / pooled SD (n - 1): > 0 when the high pole shows more",
     "expected": "the difference the design intends (e.g. HE > LE); empty when none is designed",
-    "expressed": "yes: Holm p < .05 in the designed direction; opposite: significant the other way; "
-                 "no: not significant; empty: no designed difference or not testable",
+    "expressed": "yes: Holm p < .05 in the designed direction; direction_only: that way, not significant "
+                 "after Holm; opposite: significant the other way; no: otherwise; empty: no designed "
+                 "difference or not testable (manipulation check, Holm over the designed contrasts)",
     "dropouts_left_out": "sessions of participants who dropped out, left out of the report (completers only)",
 }

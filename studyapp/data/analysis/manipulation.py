@@ -5,7 +5,9 @@ Sessions are grouped by their poles exactly as Table 2 groups them (``poles.with
 weights, the analysed sessions only), and compared with the report's own Mann–Whitney wrapper, so
 the check and the perception tables speak of the same sessions with the same tests. Each measure
 the paper designs to differ between a trait's poles carries its designed direction; a difference
-counts as expressed when it lies that way with Holm p < .05 (Holm over the whole table).
+counts as expressed when it lies that way with Holm p < .05. Holm's families: the designed contrasts
+(the check's hypotheses, every condition) and, apart, the remaining contrasts (exploratory), so the many
+undesigned rows do not dilute the check.
 """
 
 from __future__ import annotations
@@ -85,13 +87,14 @@ def _row(trait: str, measure: str, condition: str, lows: pd.Series, highs: pd.Se
 
 
 def _expressed(row: pd.Series) -> str:
-    """yes / no / opposite for a designed difference (Holm p < .05 in its direction); '' otherwise."""
+    """For a designed difference: yes (Holm p < .05 its way), direction_only (its way, not significant),
+    no (no difference or the other way, not significant), opposite (significant the other way); '' untested."""
     if not row["expected"] or row["p_holm"] != row["p_holm"]:
         return ""
-    high_more = row["expected"].startswith("H")
+    its_way = (row["rank_biserial"] > 0) == row["expected"].startswith("H") and row["rank_biserial"] != 0
     if row["p_holm"] >= ALPHA:
-        return "no"
-    return "yes" if (row["rank_biserial"] > 0) == high_more else "opposite"
+        return "direction_only" if its_way else "no"
+    return "yes" if its_way else "opposite"
 
 
 def manipulation_table(frame: pd.DataFrame) -> pd.DataFrame:
@@ -109,7 +112,10 @@ def manipulation_table(frame: pd.DataFrame) -> pd.DataFrame:
     table = pd.DataFrame(rows, columns=[c for c in MANIPULATION_COLUMNS if c not in ("p_holm", "expressed")])
     if table.empty:
         return pd.DataFrame(columns=list(MANIPULATION_COLUMNS))
-    table["p_holm"] = stats.holm(table["p"])
+    designed = table["expected"] != ""
+    table["p_holm"] = float("nan")
+    for family in (designed, ~designed):
+        table.loc[family, "p_holm"] = stats.holm(table.loc[family, "p"])
     table["expressed"] = table.apply(_expressed, axis=1)
     for col in ("g1_n", "g2_n"):
         table[col] = table[col].astype(int)
@@ -117,8 +123,9 @@ def manipulation_table(frame: pd.DataFrame) -> pd.DataFrame:
 
 
 def designed_outcomes(table: pd.DataFrame, condition: str = ALL) -> dict[str, list[str]]:
-    """The designed differences of one condition by outcome (yes, no, opposite, untested), as "HE > LE peak_speed"."""
-    out: dict[str, list[str]] = {"yes": [], "no": [], "opposite": [], "untested": []}
+    """The designed differences of one condition by outcome (yes, direction_only, no, opposite, untested),
+    each as e.g. "HE > LE peak_speed"."""
+    out: dict[str, list[str]] = {"yes": [], "direction_only": [], "no": [], "opposite": [], "untested": []}
     if table.empty:
         return out
     part = table[(table["condition"] == condition) & (table["expected"] != "")]

@@ -19,10 +19,11 @@ CAPTION = (
     "Manipulation check from the stored record: what the robot did in each analysed session (the "
     "behaviour measures of behaviour.csv), low (G1) vs high (G2) pole of each trait, sessions grouped "
     "by pole as in Table 2, per condition and pooled (all). Two-sided Mann-Whitney U (U of G1); r = "
-    "|Z|/sqrt(N); rank-biserial (= Cliff's delta) and Cohen's d > 0 mean the high pole shows more; Holm "
-    "over the table. expected: the difference the design intends (paper Sections 3.3 and 3.6, Fig. 4); "
-    "expressed: yes when Holm p < .05 in that direction, opposite when significant the other way, no "
-    "otherwise."
+    "|Z|/sqrt(N); rank-biserial (= Cliff's delta) and Cohen's d > 0 mean the high pole shows more. "
+    "expected: the difference the design intends (paper Sections 3.3 and 3.6, Fig. 4); Holm over the "
+    "designed contrasts (all conditions) and, apart, over the other contrasts. expressed: yes when Holm "
+    "p < .05 in the designed direction, direction_only when that way but not significant after Holm, "
+    "opposite when significant the other way, no otherwise."
 )
 NO_DATA = (
     "No behaviour data: the study's record (or export folder) holds no behaviour measures for the "
@@ -68,8 +69,11 @@ def contrast_sentence(row: pd.Series) -> str:
 def _outcome_sentence(table: pd.DataFrame, condition: str) -> str:
     outcomes = designed_outcomes(table, condition)
     where = "All sessions" if condition == ALL else condition_label(condition)
-    parts = [f"expressed: {', '.join(outcomes['yes']) or 'none'}",
-             f"not expressed: {', '.join(outcomes['no']) or 'none'}"]
+    parts = [f"expressed: {', '.join(outcomes['yes']) or 'none'}"]
+    if outcomes["direction_only"]:
+        parts.append("in the designed direction but not significant after Holm: "
+                     + ", ".join(outcomes["direction_only"]))
+    parts.append(f"not expressed: {', '.join(outcomes['no']) or 'none'}")
     if outcomes["opposite"]:
         parts.append(f"the opposite of the design: {', '.join(outcomes['opposite'])}")
     if outcomes["untested"]:
@@ -103,4 +107,5 @@ def summary_sentence(table: pd.DataFrame) -> str:
     n = sum(len(v) for v in outcomes.values())
     return (f"Manipulation check (all sessions, Holm p < {fmt_num(ALPHA, 2, leading_zero=False)}): "
             f"{len(outcomes['yes'])} of {n} designed behaviour differences expressed"
-            + (f" ({', '.join(outcomes['yes'])})" if outcomes["yes"] else "") + ".")
+            + (f" ({', '.join(outcomes['yes'])})" if outcomes["yes"] else "")
+            + f", {len(outcomes['direction_only'])} more in the designed direction without significance.")

@@ -59,6 +59,9 @@ def test_peak_speed_contrast_matches_a_hand_computation():
     ref = sps.mannwhitneyu(LOW, HIGH, alternative="two-sided", method="asymptotic", use_continuity=True)
     assert row.u == ref.statistic and row.p == pytest.approx(ref.pvalue)
     assert row.expected == "HE > LE"
+    # Holm over the designed contrasts: this one, speaking and pooled (the other traits have no sessions)
+    assert row.p_holm == pytest.approx(min(1.0, 2 * ref.pvalue)) and row.p_holm >= 0.05
+    assert row.expressed == "direction_only"  # the designed way, not significant after Holm
     pooled_row = _row(table, "extraversion", "peak_speed", ALL)  # one condition: pooled = the same sessions
     assert pooled_row.u == row.u and pooled_row.p == row.p
     assert _row(table, "agreeableness", "peak_speed", ALL).g1_n == 0  # no A pole: no test
@@ -92,10 +95,12 @@ def known(study) -> ReportInput:
 def test_designed_differences_come_out_right_with_holm(known):
     table = compute_tables(known).manipulation
     assert set(table.condition) == {"not_speaking", "speaking", ALL}
-    tested = table.dropna(subset=["p"])  # Holm over every test of the section
-    smallest = tested.loc[tested.p.idxmin()]
-    assert smallest.p_holm == pytest.approx(min(1.0, len(tested) * smallest.p))
-    assert (tested.p_holm >= tested.p).all() and table[table.p.isna()].p_holm.isna().all()
+    for family in (table.expected != "", table.expected == ""):  # Holm: designed contrasts, and the rest
+        tested = table[family].dropna(subset=["p"])
+        smallest = tested.loc[tested.p.idxmin()]
+        assert smallest.p_holm == pytest.approx(min(1.0, len(tested) * smallest.p))
+        assert (tested.p_holm >= tested.p).all()
+    assert table[table.p.isna()].p_holm.isna().all()
     for condition in ("not_speaking", "speaking", ALL):
         peak = _row(table, "extraversion", "peak_speed", condition)
         assert peak.g2_mean > peak.g1_mean and peak.rank_biserial > 0.9 and peak.expressed == "yes"
