@@ -20,10 +20,12 @@ from studyapp.data.analysis.manipulation import (
     manipulation_table,
 )
 from studyapp.data.analysis.manipulation_text import NO_DATA, caption, contrast_sentence, manipulation_sentences
-from studyapp.data.analysis.path_figure import path_figure
+from studyapp.data.analysis.path_figure import PATH_FIGURE_NAME, path_figure
 from studyapp.data.analysis.poles import with_poles
+from studyapp.data.analysis.report import generate_report
 from studyapp.data.analysis.schema import SESSION_KEY, ReportInput, SchemaError
 from studyapp.data.analysis.stats import cohens_d
+from studyapp.data.analysis.synthetic_behaviour import synthetic_behaviour, synthetic_paths
 
 LOW, HIGH = [1.0, 2.0, 3.0, 4.0], [3.0, 5.0, 6.0, 7.0, 8.0]
 
@@ -143,3 +145,14 @@ def test_bad_behaviour_frames_are_refused_in_words(study):
         replace(study, behaviour=pd.DataFrame({"participant": ["p1"]}))
     with pytest.raises(SchemaError, match="paths is missing required columns"):
         replace(study, paths=pd.DataFrame({"participant": ["p1"]}))
+
+
+def test_a_paper_sized_study_that_follows_the_design_expresses_every_designed_difference(study, tmp_path):
+    """144 sessions with behaviour and paths generated as designed: each designed contrast comes out "yes"."""
+    behaviour = synthetic_behaviour(study.scores_wide, seed=1)
+    data = replace(study, behaviour=behaviour, paths=synthetic_paths(behaviour, seed=1))
+    result = generate_report(data, tmp_path)
+    outcomes = designed_outcomes(result.tables.manipulation)
+    assert len(outcomes["yes"]) == 16 and not outcomes["no"] and not outcomes["opposite"], outcomes
+    assert (tmp_path / PATH_FIGURE_NAME).stat().st_size > 20_000
+    assert "16 of 16 designed behaviour differences expressed" in (tmp_path / "report.html").read_text()
