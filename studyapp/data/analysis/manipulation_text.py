@@ -42,7 +42,7 @@ PHRASES: Mapping[str, tuple[str, str, int]] = {
     "n_replacements": ("{more} robots replaced the human {a} times per session vs {b} for {less}", "", 1),
     "n_wrong_placements": ("{more} robots placed a block wrongly {a} times per session vs {b} for {less}", "", 1),
     "n_verbal": ("{more} robots spoke {a} times per session vs {b} for {less}", "", 1),
-    "speech_volume": ("{more} robots spoke at volume {a} (low 1 … high 3) vs {b} for {less}", "", 2),
+    "speech_volume": ("{more} robots spoke at volume {a} (low 1 to high 3) vs {b} for {less}", "", 2),
 }
 MOTIVATIONAL = ("{more} robots made {a} motivational actions for {pole} per session vs {b} for {less}", "", 1)
 

@@ -71,18 +71,18 @@ def _table_pages(section: Section) -> list[Figure]:
         FigureCanvasAgg(fig)
         suffix = f" ({k + 1}/{len(chunks)})" if len(chunks) > 1 else ""
         fig.text(0.03, 0.95, latin1(section.title + suffix), fontsize=12, weight="bold")
-        fig.text(0.03, 0.915, "\n".join(textwrap.wrap(latin1(section.caption), 190)),
-                 fontsize=6.5,
-                 va="top", color="#444")
+        caption = textwrap.wrap(latin1(section.caption), 190) if k == 0 else ["(continued)"]
+        fig.text(0.03, 0.915, "\n".join(caption), fontsize=6.5, va="top", color="#444")
+        top = min(0.86, 0.9 - 0.0135 * len(caption))  # a long caption (the manipulation check's) pushes the table down
         if chunk.empty:
-            fig.text(0.03, 0.85, "No rows (not enough data).", va="top")
+            fig.text(0.03, top, "No rows (not enough data).", va="top")
         else:
             text = chunk.to_string(index=False, na_rep="", float_format=_cell,
                                    formatters={c: fmt_p_cell for c in chunk.columns
                                                if is_p_column(str(c))})
             width = max(len(line) for line in text.splitlines())
             size = min(8.0, 0.93 * PAGE[0] * 72 / (0.62 * width))  # Courier: 0.6 em
-            fig.text(0.03, 0.86, latin1(text), fontsize=size, va="top", family="monospace")
+            fig.text(0.03, top, latin1(text), fontsize=size, va="top", family="monospace")
         pages.append(fig)
     return pages
 
