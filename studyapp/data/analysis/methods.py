@@ -133,7 +133,8 @@ MANIPULATION_METHODS = (
     "height and straightness of its placements, and counts of actions, motivational actions by pole, "
     "replacements, wrong placements and verbal actions, and speech volume; these were compared between "
     "the low and the high pole of each trait with two-sided Mann–Whitney U tests per condition and "
-    "pooled (rank-biserial correlation and Cohen's d; Holm within the check). "
+    "pooled (rank-biserial correlation and Cohen's d; Holm over the designed contrasts, and apart over the "
+    "others). "
 )
 
 

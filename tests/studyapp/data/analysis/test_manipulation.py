@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import html
 import math
 from dataclasses import replace
 
@@ -132,6 +133,16 @@ def test_no_behaviour_data_gives_an_empty_section_that_says_so(study):
     assert table.empty and tuple(table.columns) == MANIPULATION_COLUMNS
     assert manipulation_sentences(table) == [NO_DATA] and caption(table) == NO_DATA
     assert path_figure(None, compute_tables(study).sessions).axes  # a figure that says "no recorded paths"
+
+
+def test_an_old_export_folder_without_behaviour_gives_a_report_that_says_so(study, tmp_path):
+    write_input(study, tmp_path / "old")
+    assert not (tmp_path / "old" / "behaviour.csv").exists() and not (tmp_path / "old" / "paths.csv").exists()
+    data = read_export(tmp_path / "old")
+    assert data.behaviour is None and data.paths is None
+    generate_report(data, tmp_path / "report")
+    page = html.unescape((tmp_path / "report" / "report.html").read_text(encoding="utf-8"))
+    assert NO_DATA in page and "Manipulation check:" in page and "Manipulation check. " not in page
 
 
 def test_behaviour_goes_round_an_export_folder(known, tmp_path):
