@@ -2,7 +2,7 @@
 
 Drawn from ``paths`` (the export's paths.csv) of the analysed sessions, grouped by pole as Table 2
 groups them: a side view (height over the normalised progress of a pick-and-place, the paper's
-amplitude) and a view of the carry from above (distance from the straight line, its directness).
+amplitude) and a view of the carry from above (distance from the straight line over time, its directness).
 matplotlib's object API on Agg, as ``figures``; sessions are picked in a fixed order, so the PNG
 is the same for the same data.
 """
@@ -30,8 +30,8 @@ CAPTION = (
     f"placement of up to {SESSIONS_PER_POLE} analysed sessions per pole (thin) and the pole's mean over "
     f"all its analysed sessions (thick). Top: height of the end effector above the grasp point over the "
     f"normalised progress of a pick-and-place (0-1 approach to the grasp, 1-2 carry to the release). "
-    f"Bottom: the carry seen from above, distance from the straight grasp-to-release line over the "
-    f"progress along it."
+    f"Bottom: the carry seen from above, distance from the straight grasp-to-release line over its "
+    f"normalised time."
 )
 
 
@@ -47,8 +47,13 @@ def _side(pl: Placement) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _top(pl: Placement) -> tuple[np.ndarray, np.ndarray]:
-    """(progress along the grasp→release line, distance from it) of one placement's carry."""
-    xy = np.column_stack([pl["x"], pl["y"]])[pl["carry"]]
+    """(time progress of the carry, distance from the straight grasp→release line) of one placement.
+
+    Over time, not over the distance along the line: an indirect carry may double back, and its
+    deviation must still average with the others on one axis.
+    """
+    carry = pl["carry"]
+    xy = np.column_stack([pl["x"], pl["y"]])[carry]
     if len(xy) < 2:
         return np.array([]), np.array([])
     d = xy[-1] - xy[0]
@@ -56,7 +61,7 @@ def _top(pl: Placement) -> tuple[np.ndarray, np.ndarray]:
     if length < MIN_CARRY_M:
         return np.array([]), np.array([])
     rel = xy - xy[0]
-    return rel @ d / length**2, np.abs(rel[:, 0] * d[1] - rel[:, 1] * d[0]) / length
+    return pl["progress"][carry], np.abs(rel[:, 0] * d[1] - rel[:, 1] * d[0]) / length
 
 
 def _placements(paths: pd.DataFrame) -> list[Placement]:
@@ -107,7 +112,7 @@ def path_figure(paths: pd.DataFrame | None, sessions: pd.DataFrame) -> Figure:
         side.set_title(f"{SCORE_LABELS[TRAIT_SCORE[trait]]}: {' vs '.join(reversed(low_high(trait)))}")
         side.axvline(1.0, color="#999999", lw=0.8, ls=":")
         side.set_xlabel("progress (0-1 approach, 1-2 carry)")
-        top.set_xlabel("progress along the carry")
+        top.set_xlabel("progress of the carry (time)")
         side.legend(handles=handles, fontsize=8, frameon=False, loc="best")
         for ax in (side, top):
             ax.grid(alpha=0.3)
