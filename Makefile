@@ -30,7 +30,8 @@ $(STAMP): pyproject.toml Makefile
 
 # System packages (Debian): espeak-ng for the robot's recorded voice, Chromium for browser tests, redis-server
 # (built with TLS) and openssl for the rediss:// scale-out test, PSPP and R (r-base-core) for the tests that
-# open data.sav and run the export's analysis scripts.
+# open data.sav and run the export's analysis scripts; Pango for WeasyPrint (report.pdf), pdflatex with booktabs
+# (texlive-latex-base + texlive-latex-recommended) and poppler-utils for the tests of the report's PDF and .tex tables.
 $(SYSSTAMP): Makefile
 	@missing=""; command -v espeak-ng >/dev/null || missing="$$missing espeak-ng"; \
 	command -v chromium >/dev/null || missing="$$missing chromium"; \
@@ -39,6 +40,10 @@ $(SYSSTAMP): Makefile
 	command -v openssl >/dev/null || missing="$$missing openssl"; \
 	command -v pspp >/dev/null || missing="$$missing pspp"; \
 	command -v Rscript >/dev/null || missing="$$missing r-base-core"; \
+	ldconfig -p | grep -q libpangoft2-1.0.so.0 || missing="$$missing libpango-1.0-0 libpangoft2-1.0-0"; \
+	command -v pdflatex >/dev/null && kpsewhich booktabs.sty >/dev/null || missing="$$missing texlive-latex-base texlive-latex-recommended"; \
+	command -v pdftotext >/dev/null || missing="$$missing poppler-utils"; \
+	test -f /usr/share/fonts/truetype/dejavu/DejaVuSerif.ttf || missing="$$missing fonts-dejavu-core"; \
 	if [ -n "$$missing" ]; then \
 	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
 	    echo "Installing system packages:$$missing"; \

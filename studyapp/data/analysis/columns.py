@@ -58,3 +58,49 @@ COLUMN_DOCS: Mapping[str, str] = {
     "pilot_left_out": "pilot sessions left out of the report",
     "dropouts_left_out": "sessions of participants who dropped out, left out of the report (completers only)",
 }
+
+# Printed heading of each column (report.html, report.pdf, the .tex tables); the CSVs keep the
+# machine names above. A column of the form ``<group>_<stat>`` (``g1_mean``, ``wilcoxon_p``) is
+# printed as ``<stat>``'s heading under its group's spanning heading (COLUMN_GROUPS).
+COLUMN_HEADINGS: Mapping[str, str] = {
+    "trait": "Trait", "dependent": "Dependent variable", "condition": "Condition",
+    "pole": "Pole", "g1": "G1", "g2": "G2", "groups": "G1 – G2",
+    "mean": "Mean", "median": "Median", "sd": "SD", "n": "N",
+    "u": "U", "p": "p", "r": "r", "rank_biserial": "Rank-biserial r", "p_holm": "p (Holm)",
+    "w": "W", "rbc": "Rank-biserial r",
+    "f": "F", "df_between": "df (between)", "df_within": "df (within)", "eta_sq": "η²",
+    "scale": "Scale", "items": "Items", "n_items": "Items (n)", "alpha": "Cronbach's α",
+    "alpha_ci_low": "α 95% CI low", "alpha_ci_high": "α 95% CI high",
+    "inter_item_r": "Inter-item r", "spearman_brown": "Spearman–Brown",
+    "category": "Category", "code": "Code", "opposite": "Opposite code",
+    "n_opposite": "N (opposite)", "n_net": "N (net)",
+    "participants": "Participants", "sessions": "Sessions",
+    "excluded_sessions": "Excluded sessions", "excluded_attention_check": "Excluded: attention check",
+    "excluded_speed_flag": "Excluded: too fast", "excluded_manual": "Excluded: by researcher",
+    "analysed_participants": "Analysed participants", "analysed_sessions": "Analysed sessions",
+    "pilot_sessions": "Pilot sessions", "pilot_left_out": "Pilot sessions left out",
+    "dropouts_left_out": "Dropout sessions left out",
+}
+# Column-name prefix -> spanning heading over the columns that share it (the paper's
+# "G1: Mean, Median, SD, N").
+COLUMN_GROUPS: Mapping[str, str] = {
+    "g1_": "G1", "g2_": "G2", "wilcoxon_": "Paired Wilcoxon signed-rank",
+}
+
+
+def heading(column: str) -> str:
+    """The printed heading of a column: COLUMN_HEADINGS, else the name made readable
+    ("mean_rating_diff" -> "Mean rating diff") so a newly added column never prints raw."""
+    known = COLUMN_HEADINGS.get(column)
+    if known is not None:
+        return known
+    words = column.replace("_", " ").strip()
+    return words[:1].upper() + words[1:]
+
+
+def split_group(column: str) -> tuple[str, str]:
+    """(spanning heading, own heading) of a column; the spanning heading is "" if it has none."""
+    for prefix, group in COLUMN_GROUPS.items():
+        if column.startswith(prefix) and len(column) > len(prefix):
+            return group, heading(column[len(prefix):])
+    return "", heading(column)

@@ -26,7 +26,8 @@ from studyapp.data.analysis.schema import SCORE_LABELS, condition_label, ordered
 PALETTE: tuple[str, ...] = (
     "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
 )
-FIGURE_DPI = 110
+FIGURE_DPI = 110  # on screen
+PRINT_DPI = 300  # in the report: the PDF prints it at this resolution or finer
 
 
 def boxplot_figure(sessions: pd.DataFrame, *, seed: int = 0) -> Figure:

@@ -1,7 +1,8 @@
 """report.html: one self-contained file (inline CSS, figures as base64 PNG, no URLs).
 
 A reviewer may open it offline years later, so nothing is fetched: no fonts, scripts or
-stylesheets from elsewhere.
+stylesheets from elsewhere. The same page is the source of report.pdf (``render_pdf``):
+its stylesheet (report.css) carries the print rules, so the two can never differ.
 """
 
 from __future__ import annotations
@@ -10,29 +11,27 @@ import base64
 import html
 from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import cache
+from pathlib import Path
 
 import pandas as pd
 
+from studyapp.data.analysis.columns import heading
 from studyapp.data.analysis.compute import ReportTables
+from studyapp.data.analysis.display import DisplayTable, display_table
 
-CSS = """
-body{font-family:system-ui,-apple-system,"Segoe UI",Helvetica,Arial,sans-serif;margin:2em auto;
-max-width:1200px;padding:0 1em;color:#222;line-height:1.45}
-h1{font-size:1.6em;margin-bottom:.2em}h2{font-size:1.2em;margin-top:2em;border-bottom:1px solid #ccc}
-p.note{color:#555;font-size:.92em}
-table.t{border-collapse:collapse;font-size:.82em;margin:.6em 0;display:block;overflow-x:auto}
-table.t th,table.t td{border:1px solid #ddd;padding:3px 6px;text-align:right;white-space:nowrap}
-table.t th{background:#f2f2f2}table.t td:first-child,table.t th:first-child{text-align:left}
-table.t tr:nth-child(even){background:#fafafa}
-img{max-width:100%;height:auto}
-footer{margin-top:3em;border-top:1px solid #ccc;font-size:.82em;color:#555}
-code{font-size:.95em}dl{font-size:.88em}dt{font-weight:600;margin-top:.4em}dd{margin-left:1.5em}
-"""
+CSS_PATH = Path(__file__).with_name("report.css")
+
+
+@cache
+def css() -> str:
+    """The report's stylesheet (screen and print)."""
+    return CSS_PATH.read_text(encoding="utf-8")
 
 
 @dataclass(frozen=True)
 class Section:
-    """One table of the report: anchor id, title, caption and the frame itself."""
+    """One table of the report: anchor id (= CSV stem), title, caption and the frame itself."""
 
     id: str
     title: str
@@ -40,32 +39,66 @@ class Section:
     frame: pd.DataFrame
 
 
-def _fmt(x: float) -> str:
-    return f"{x:.3f}"
+def _cls(numeric: bool) -> str:
+    return "" if numeric else ' class="text"'
 
 
-def fmt_p_cell(x: float) -> str:
-    """p values below .001 as "<.001" (a printed 0.000 reads as an impossible p = 0)."""
-    if x != x:  # NaN
-        return ""
-    return "<.001" if x < 0.001 else f"{x:.3f}"
-
-
-def is_p_column(column: str) -> bool:
-    return column in ("p", "p_holm") or column.startswith("wilcoxon_p")
+def _head(table: DisplayTable) -> str:
+    """Header rows: spanning headings over their columns (rowspan 2 for the others)."""
+    if not table.grouped:
+        cells = "".join(f'<th scope="col"{_cls(c.numeric)}>{html.escape(c.heading)}</th>'
+                        for c in table.columns)
+        return f"<thead><tr>{cells}</tr></thead>"
+    top: list[str] = []
+    sub: list[str] = []
+    i = 0
+    for group, span in table.spans():
+        cols = table.columns[i:i + span]
+        i += span
+        if group:
+            top.append(f'<th scope="colgroup" colspan="{span}" class="group">'
+                       f"{html.escape(group)}</th>")
+            sub.extend(f'<th scope="col">{html.escape(c.heading)}</th>' for c in cols)
+        else:
+            top.extend(f'<th scope="col" rowspan="2"{_cls(c.numeric)}>{html.escape(c.heading)}'
+                       "</th>" for c in cols)
+    return f"<thead><tr>{''.join(top)}</tr><tr>{''.join(sub)}</tr></thead>"
 
 
 def table_html(section: Section) -> str:
-    """A section with heading, caption and the table (numbers to 3 decimals)."""
-    body = (
-        section.frame.to_html(index=False, na_rep="", float_format=_fmt, border=0,
-                              classes="t", table_id=section.id,
-                              formatters={c: fmt_p_cell for c in section.frame.columns
-                                          if is_p_column(str(c))})
-        if not section.frame.empty else '<p class="note">No rows (not enough data).</p>'
-    )
-    return (f'<section id="sec-{section.id}"><h2>{html.escape(section.title)}</h2>'
-            f'<p class="note">{html.escape(section.caption)}</p>{body}</section>')
+    """A section: heading, then the table with its caption above it (APA), human headings
+    and APA numbers; wide tables are marked for a landscape page in the PDF."""
+    table = display_table(section.frame)
+    caption = f"<caption>{html.escape(section.caption)}</caption>"
+    if section.frame.empty:
+        body = f'<p class="note">{html.escape(section.caption)}</p><p class="note">No rows (not enough data).</p>'
+    else:
+        rows = "".join(
+            "<tr>" + "".join(f"<td{_cls(c.numeric)}>{html.escape(v)}</td>"
+                             for c, v in zip(table.columns, row, strict=True)) + "</tr>"
+            for row in table.rows)
+        body = (f'<div class="scroll"><table class="t" id="{section.id}">{caption}'
+                f"{_head(table)}<tbody>{rows}</tbody></table></div>")
+    wide = " wide" if table.wide else ""
+    return (f'<section class="table{wide}" id="sec-{section.id}">'
+            f"<h2>{html.escape(section.title)}</h2>{body}</section>")
+
+
+def _figure_html(fig_id: str, caption: str, png: bytes) -> str:
+    data = base64.b64encode(png).decode("ascii")
+    return (f'<section class="figure wide" id="sec-{fig_id}"><h2>{html.escape(caption.split(".")[0])}'
+            f'</h2><figure><img id="{fig_id}" alt="{html.escape(caption)}" '
+            f'src="data:image/png;base64,{data}"><figcaption>{html.escape(caption)}'
+            "</figcaption></figure></section>")
+
+
+def _glossary_html(glossary: Mapping[str, str]) -> str:
+    """Printed heading, CSV column name and meaning of every column in the report."""
+    items = "".join(f"<dt>{html.escape(heading(k))} (<code>{html.escape(k)}</code>)</dt>"
+                    f"<dd>{html.escape(v)}</dd>" for k, v in glossary.items())
+    return (f'<section id="sec-glossary"><h2>Columns</h2><details id="glossary">'
+            f"<summary>What each column means (CSV column names in brackets)</summary>"
+            f"<dl>{items}</dl></details></section>")
 
 
 def render_html(
@@ -82,7 +115,7 @@ def render_html(
     parts = [
         "<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
         '<meta name="viewport" content="width=device-width, initial-scale=1">',
-        f"<title>{html.escape(title)}</title><style>{CSS}</style></head><body>",
+        f"<title>{html.escape(title)}</title><style>{css()}</style></head><body>",
         f"<h1>{html.escape(title)}</h1>",
         '<section id="sec-methods"><h2>Methods</h2>',
         f'<p id="methods">{html.escape(methods)}</p></section>',
@@ -90,26 +123,15 @@ def render_html(
         *(f"<li>{html.escape(s)}</li>" for s in results),
         "</ul></section>",
         *(table_html(s) for s in sections),
+        *(_figure_html(fig_id, caption, png) for fig_id, (caption, png) in figures.items()),
     ]
-    for fig_id, (caption, png) in figures.items():
-        data = base64.b64encode(png).decode("ascii")
-        parts.append(
-            f'<section id="sec-{fig_id}"><h2>{html.escape(caption.split(".")[0])}</h2>'
-            f'<figure><img id="{fig_id}" alt="{html.escape(caption)}" '
-            f'src="data:image/png;base64,{data}"><figcaption class="note">'
-            f"{html.escape(caption)}</figcaption></figure></section>"
-        )
     if glossary:
-        items = "".join(f"<dt><code>{html.escape(k)}</code></dt><dd>{html.escape(v)}</dd>"
-                        for k, v in glossary.items())
-        parts.append(f'<section id="sec-glossary"><h2>Columns</h2><details id="glossary">'
-                     f"<summary>What each column means</summary><dl>{items}</dl></details>"
-                     "</section>")
+        parts.append(_glossary_html(glossary))
     rows = "".join(
         f"<tr><th>{html.escape(k)}</th><td><code>{html.escape(v)}</code></td></tr>"
         for k, v in footer.items()
     )
-    parts.append(f'<footer id="provenance"><table class="t">{rows}</table></footer>')
+    parts.append(f'<footer id="provenance"><h2>Provenance</h2><table>{rows}</table></footer>')
     parts.append("</body></html>")
     return "\n".join(parts)
 

@@ -1,4 +1,5 @@
-"""generate_report: ReportInput -> report.html, report.pdf, every table as CSV, every figure.
+"""generate_report: ReportInput -> report.html, report.pdf (made from that HTML), every table
+as CSV and as LaTeX (``<stem>.tex``), every figure.
 
 The only code here that touches the file system (``generate_report`` and its private
 writers); it composes the pure parts (compute, figures, methods) with the renderers and
@@ -12,12 +13,11 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from matplotlib.figure import Figure
-
 from studyapp.data.analysis.columns import COLUMN_DOCS
 from studyapp.data.analysis.compute import ReportTables, compute_tables
 from studyapp.data.analysis.csv_cells import neutralise_frame
-from studyapp.data.analysis.figures import boxplot_figure, png_bytes
+from studyapp.data.analysis.figures import PRINT_DPI, boxplot_figure, png_bytes
+from studyapp.data.analysis.latex import table_latex
 from studyapp.data.analysis.methods import methods_paragraph, results_sentences
 from studyapp.data.analysis.provenance import data_hash, software_versions
 from studyapp.data.analysis.render_html import Section, render_html, sections_for
@@ -81,7 +81,7 @@ class _Stopwatch:
 
 @dataclass(frozen=True)
 class _ReportText:
-    """Everything the HTML and the PDF share, built once so the two renderings cannot differ."""
+    """Title, prose, table sections and footer: the content of the page and of the .tex tables."""
 
     title: str
     methods: str
@@ -123,24 +123,23 @@ def _report_text(data: ReportInput, tables: ReportTables, digest: str,
     )
 
 
-def _write_html(text: _ReportText, png: bytes, tables: ReportTables, out_dir: Path) -> Path:
-    """report.html, self-contained: the figure goes in inline as PNG bytes."""
-    html_path = out_dir / HTML_NAME
-    html_path.write_text(
-        render_html(title=text.title, methods=text.methods, results=text.results,
-                    sections=text.sections, figures={"figure_boxplots": (BOXPLOT_CAPTION, png)},
-                    footer=text.footer, glossary=glossary(tables)),
-        encoding="utf-8",
-    )
-    return html_path
+def _write_tex(sections: list[Section], out_dir: Path) -> list[Path]:
+    """Every table section as ``<stem>.tex`` (booktabs), named like its CSV."""
+    files: list[Path] = []
+    for section in sections:
+        path = out_dir / f"{section.id}.tex"
+        path.write_text(table_latex(section), encoding="utf-8")
+        files.append(path)
+    return files
 
 
-def _write_pdf(text: _ReportText, fig: Figure, out_dir: Path) -> Path:
-    """report.pdf; takes the matplotlib figure itself so the PDF keeps it as vector graphics."""
-    pdf_path = out_dir / PDF_NAME
-    render_pdf(pdf_path, title=text.title, methods=text.methods, results=text.results,
-               sections=text.sections, figures={"figure_boxplots": fig}, footer=text.footer)
-    return pdf_path
+def _page(text: _ReportText, png: bytes, tables: ReportTables) -> str:
+    """The report page, self-contained (the figure inline as PNG bytes): report.html, and the
+    source of report.pdf."""
+    return render_html(title=text.title, methods=text.methods, results=text.results,
+                       sections=text.sections,
+                       figures={"figure_boxplots": (BOXPLOT_CAPTION, png)},
+                       footer=text.footer, glossary=glossary(tables))
 
 
 def generate_report(
@@ -164,18 +163,22 @@ def generate_report(
 
     report(0.45, "drawing figures")
     fig = boxplot_figure(tables.sessions, seed=data.seed)
-    png = png_bytes(fig)
+    png = png_bytes(fig, dpi=PRINT_DPI)
     (out_dir / BOXPLOT_NAME).write_bytes(png)
     files.append(out_dir / BOXPLOT_NAME)
     watch.lap("figures")
 
     report(0.6, "writing report.html")
     text = _report_text(data, tables, digest, versions)
-    files.append(_write_html(text, png, tables, out_dir))
+    files.extend(_write_tex(text.sections, out_dir))
+    page = _page(text, png, tables)
+    (out_dir / HTML_NAME).write_text(page, encoding="utf-8")
+    files.append(out_dir / HTML_NAME)
     watch.lap("html")
 
     report(0.75, "writing report.pdf")
-    files.append(_write_pdf(text, fig, out_dir))
+    render_pdf(out_dir / PDF_NAME, page)
+    files.append(out_dir / PDF_NAME)
     watch.lap("pdf")
 
     timings = watch.finish()

@@ -17,6 +17,13 @@ from studyapp.data.analysis.synthetic import SyntheticDesign, make_synthetic_stu
 from studyapp.data.analysis.tables import PAIRED_TEST_NOTE, TABLE2_COLUMNS
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+# The paper's Table 2 layout: spanning headings row, then each group's statistics.
+TABLE2_HEADINGS = [
+    "Trait", "Condition", "G1 – G2", "G1", "G2", "U", "p", "r", "Rank-biserial r", "p (Holm)",
+    "Paired Wilcoxon signed-rank",
+    "Mean", "Median", "SD", "N", "Mean", "Median", "SD", "N", "W", "p", "N", "Rank-biserial r",
+    "p (Holm)",
+]
 
 
 class _Collector(HTMLParser):
@@ -64,7 +71,7 @@ class _Collector(HTMLParser):
 def test_all_files_written_and_timed(report):
     out, result, calls = report
     names = {p.name for p in result.files}
-    expected = {f"{stem}.csv" for _, stem in TABLE_FILES} | {
+    expected = {f"{stem}.{ext}" for _, stem in TABLE_FILES for ext in ("csv", "tex")} | {
         "report.html", "report.pdf", BOXPLOT_NAME}
     assert names == expected
     assert all((out / n).stat().st_size > 0 for n in names)
@@ -94,7 +101,9 @@ def test_html_is_self_contained_and_has_every_table(report, study):
     parser.feed(page)
     for _, stem in TABLE_FILES:
         assert stem in parser.tables, stem
-    assert parser.tables["table2_poles"] == list(TABLE2_COLUMNS)
+    assert parser.tables["table2_poles"] == TABLE2_HEADINGS
+    for stem, headings in parser.tables.items():  # the CSVs keep the machine names, not the page
+        assert not [h for h in headings if "_" in h], stem
     assert parser.urls == []                       # no link, script, href or external src
     assert len(parser.images) == 1 and parser.images[0].startswith("data:image/png;base64,")
     png = base64.b64decode(parser.images[0].split(",", 1)[1])
@@ -134,8 +143,7 @@ def test_pdf_written(report):
     out, _, _ = report
     pdf = (out / "report.pdf").read_bytes()
     assert pdf.startswith(b"%PDF-") and pdf.rstrip().endswith(b"%%EOF")
-    pages = pdf.count(b"/Type /Page") - pdf.count(b"/Type /Pages")
-    assert pages >= 9  # text page, seven tables, the figure
+    # page count and the text on the pages: tests/studyapp/data/analysis/test_print.py
 
 
 def test_same_data_same_files(tmp_path: Path):
