@@ -9,7 +9,9 @@ No Django here: ``studyapp.data.report_input`` builds the input frames (schema i
 
 Modules: schema (input contract), poles, sample, stats (the only place tests run),
 tables (Tables 2–5), themes (Table 6), reliability, compute (all tables), figures,
-methods (prose), provenance (hash, versions), render_html, render_pdf, report, synthetic
+methods (prose), provenance (hash, versions), columns (meaning and printed heading of each
+column), apa (number formatting), display (the printed form of any table), render_html (+ report.css),
+render_pdf (that HTML printed by WeasyPrint), latex (booktabs .tex tables), report, synthetic
 (a generated study in the paper's design), power (power of the report's tests by simulating
 whole studies; cited effects in paper_effects.toml) and power_output (its files and curve).
 Its benchmarks are ``studyapp.bench.report`` and ``studyapp.bench.power``.

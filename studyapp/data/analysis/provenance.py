@@ -20,7 +20,8 @@ from studyapp.data.analysis.schema import (
     ReportInput,
 )
 
-PACKAGES: tuple[str, ...] = ("numpy", "pandas", "scipy", "pingouin", "statsmodels", "matplotlib")
+PACKAGES: tuple[str, ...] = ("numpy", "pandas", "scipy", "pingouin", "statsmodels", "matplotlib",
+                             "weasyprint")
 
 
 def _canonical_csv(frame: pd.DataFrame | None, columns: tuple[str, ...]) -> bytes:
