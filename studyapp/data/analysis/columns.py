@@ -64,9 +64,9 @@ COLUMN_DOCS: Mapping[str, str] = {
 # printed as ``<stat>``'s heading under its group's spanning heading (COLUMN_GROUPS).
 COLUMN_HEADINGS: Mapping[str, str] = {
     "trait": "Trait", "dependent": "Dependent variable", "condition": "Condition",
-    "pole": "Pole", "g1": "G1", "g2": "G2", "groups": "G1 – G2",
+    "pole": "Pole", "g1": "G1", "g2": "G2", "groups": "G1\u00a0–\u00a0G2",  # no-break spaces: one line
     "mean": "Mean", "median": "Median", "sd": "SD", "n": "N",
-    "u": "U", "p": "p", "r": "r", "rank_biserial": "Rank-biserial r", "p_holm": "p (Holm)",
+    "u": "U", "p": "p", "r": "r", "rank_biserial": "Rank-biserial r", "p_holm": "p\u00a0(Holm)",
     "w": "W", "rbc": "Rank-biserial r",
     "f": "F", "df_between": "df (between)", "df_within": "df (within)", "eta_sq": "η²",
     "scale": "Scale", "items": "Items", "n_items": "Items (n)", "alpha": "Cronbach's α",

@@ -2,7 +2,7 @@
 
 Built from any DataFrame by rules, not per table: human headings (``columns.heading``),
 grouped columns under a spanning heading (``g1_mean`` -> "Mean" under "G1"), the two group
-labels in one "G1 – G2" cell as in the paper's Table 2, labels instead of ids
+labels in one "G1 – G2" cell in the first column as in the paper's Table 2, labels instead of ids
 (``not_speaking`` -> "Not-Speaking"), APA numbers (``apa``). So a table added to the report
 gets all of this without code of its own.
 """
@@ -82,12 +82,12 @@ def label(value: object) -> str:
 
 
 def _merge_groups(frame: pd.DataFrame) -> pd.DataFrame:
-    """g1 and g2 as one "LE – HE" column where g1 stood (the paper's first column)."""
+    """g1 and g2 as one "LE – HE" column, first: the paper's "Independent variables G1, G2"."""
     if not set(GROUP_PAIR) <= set(frame.columns):
         return frame
     merged = frame.copy()
     pair = [merged[c].map(label) for c in GROUP_PAIR]
-    merged.insert(list(frame.columns).index("g1"), GROUPS_COLUMN,
+    merged.insert(0, GROUPS_COLUMN,
                   pair[0].str.cat(pair[1], sep=f" {EN_DASH} "))
     return merged.drop(columns=list(GROUP_PAIR))
 

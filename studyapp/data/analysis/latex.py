@@ -20,7 +20,7 @@ _SPECIALS = {
     "<": r"$<$", ">": r"$>$", "|": r"\textbar{}",
     "α": r"$\alpha$", "η": r"$\eta$", "²": r"$^2$", "−": r"$-$", "–": "--", "—": "---",
     "≥": r"$\geq$", "≤": r"$\leq$", "×": r"$\times$", "√": r"$\surd$", "’": "'",
-    "“": "``", "”": "''",
+    "“": "``", "”": "''", "\u00a0": "~",
 }
 _SPECIAL_RE = re.compile("|".join(re.escape(k) for k in _SPECIALS))
 _TITLE_NUMBER = re.compile(r"^Table \d+\s*[—–-]\s*")

@@ -40,9 +40,9 @@ def squash(text: str) -> str:
 
 
 def table2_row_text(row: pd.Series) -> str:
-    """One row of the paper's Table 2 as printed: labels, G1 and G2 (Mean, Median, SD, N),
+    """One row of the paper's Table 2 as printed: the two poles, trait, condition, G1 and G2 (Mean, Median, SD, N),
     U, p, r, rank-biserial, Holm p, then the paired test."""
-    cells = [SCORE_LABELS[row.trait], condition_label(row.condition), f"{row.g1} – {row.g2}"]
+    cells = [f"{row.g1} – {row.g2}", SCORE_LABELS[row.trait], condition_label(row.condition)]
     for g in ("g1", "g2"):
         cells += [fmt_number(row[f"{g}_mean"]), fmt_number(row[f"{g}_median"]),
                   fmt_number(row[f"{g}_sd"]), str(int(row[f"{g}_n"]))]

@@ -51,7 +51,7 @@ def test_every_documented_column_has_a_human_heading():
                                "g2_sd", "g2_n", "wilcoxon_w", "wilcoxon_p", "wilcoxon_n",
                                "wilcoxon_rbc", "wilcoxon_p_holm"} <= set(COLUMN_HEADINGS)
     assert split_group("g2_sd") == ("G2", "SD")
-    assert split_group("wilcoxon_p_holm") == ("Paired Wilcoxon signed-rank", "p (Holm)")
+    assert split_group("wilcoxon_p_holm") == ("Paired Wilcoxon signed-rank", "p\u00a0(Holm)")
     assert heading("mean_rating_diff") == "Mean rating diff"  # a new column never prints raw
 
 
@@ -64,9 +64,9 @@ def test_a_table_added_later_gets_headings_groups_and_apa_numbers():
     })
     table = display_table(frame)
     assert [c.heading for c in table.columns] == [
-        "Condition", "G1 – G2", "Mean", "N", "Mean", "N", "Designed score delta", "p", "r"]
+        "G1\u00a0–\u00a0G2", "Condition", "Mean", "N", "Mean", "N", "Designed score delta", "p", "r"]
     assert table.spans() == [("", 2), ("G1", 2), ("G2", 2), ("", 3)]
-    assert table.rows[0] == ["Not-Speaking", "LE – HE", "2.60", "24", "3.17", "24", "0.50",
+    assert table.rows[0] == ["LE – HE", "Not-Speaking", "2.60", "24", "3.17", "24", "0.50",
                              ".013", ".36"]
     assert table.rows[1][-3:] == ["−0.25", "< .001", "−.50"]
     assert not table.wide

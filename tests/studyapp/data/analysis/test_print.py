@@ -40,7 +40,7 @@ def test_table2_page_has_human_headings_and_apa_values(report):
     flat = squash(text)
     assert "MeanMedianSDNMeanMedianSDN" in flat
     assert re.search(r"^\s*G1\s+G2\s+Paired Wilcoxon signed-rank\s*$", text, re.M)  # spanning row
-    assert re.search(r"^Trait\s+Condition\b.*\bMean\s+Median\s+SD\s+N\b", text, re.M)
+    assert re.search(r"\bTrait\s+Condition\s+Mean\s+Median\s+SD\s+N\s+Mean\b", text, re.M)
     assert text.count("(Holm)") >= 2
     for _, row in pd.read_csv(out / "table2_poles.csv").iterrows():
         assert table2_row_text(row) in flat, (table2_row_text(row), text)
@@ -86,7 +86,7 @@ def test_table2_caption_is_above_the_table_and_never_overlaps_it(report):
     assert header and table
     assert max(w[3] for w in caption) < min(w[1] for w in header)
     assert not [(c, t) for c in caption for t in table if _overlap(c, t)]
-    first_body = next(w for w in table if w[4] == "Extraversion")
+    first_body = next(w for w in table if w[4] == "LE")  # LE – HE, Extraversion, Not-Speaking
     assert first_body[1] > max(w[3] for w in header)
 
 

@@ -19,10 +19,10 @@ from studyapp.data.analysis.tables import PAIRED_TEST_NOTE, TABLE2_COLUMNS
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 # The paper's Table 2 layout: spanning headings row, then each group's statistics.
 TABLE2_HEADINGS = [
-    "Trait", "Condition", "G1 – G2", "G1", "G2", "U", "p", "r", "Rank-biserial r", "p (Holm)",
+    "G1\u00a0–\u00a0G2", "Trait", "Condition", "G1", "G2", "U", "p", "r", "Rank-biserial r", "p\u00a0(Holm)",
     "Paired Wilcoxon signed-rank",
     "Mean", "Median", "SD", "N", "Mean", "Median", "SD", "N", "W", "p", "N", "Rank-biserial r",
-    "p (Holm)",
+    "p\u00a0(Holm)",
 ]
 
 
