@@ -58,6 +58,7 @@ class DisplayTable:
 
     @property
     def grouped(self) -> bool:
+        """Whether a row of spanning headings is printed above the column headings."""
         return any(c.group for c in self.columns)
 
     def points(self) -> float:
