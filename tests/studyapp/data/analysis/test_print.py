@@ -5,12 +5,17 @@ from __future__ import annotations
 
 import re
 import subprocess
+import sys
 from pathlib import Path
 
 import pandas as pd
+import pytest
 from PIL import Image
 
 from studyapp.data.analysis.compute import TABLE_FILES
+from studyapp.data.analysis.render_pdf import PdfUnavailable
+from studyapp.data.analysis.report import generate_report
+from studyapp.data.analysis.synthetic import SyntheticDesign, make_synthetic_study
 from tests.studyapp.data.analysis.print_helpers import (
     page_count,
     pdf_pages,
@@ -121,3 +126,12 @@ def test_every_table_has_its_section_in_the_pdf(report):
                   "Table4—combination", "Table5—polesvs", "Table6—themes"):
         assert title in flat, title
     assert len(TABLE_FILES) == 7
+
+
+def test_without_weasyprint_the_researcher_is_told_and_keeps_the_html(tmp_path, monkeypatch):
+    monkeypatch.setitem(sys.modules, "weasyprint", None)  # as on a machine without it
+    small = make_synthetic_study(seed=3, design=SyntheticDesign(participants_per_condition=6))
+    with pytest.raises(PdfUnavailable, match="make setup"):
+        generate_report(small, tmp_path)
+    assert (tmp_path / "report.html").stat().st_size > 0
+    assert (tmp_path / "table2_poles.csv").exists() and (tmp_path / "table2_poles.tex").exists()
