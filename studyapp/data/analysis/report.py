@@ -1,4 +1,5 @@
-"""generate_report: ReportInput -> report.html, report.pdf, every table as CSV, every figure.
+"""generate_report: ReportInput -> report.html, report.pdf (made from that HTML), every table
+as CSV and as LaTeX (``<stem>.tex``), every figure.
 
 The only code here that touches the file system (``generate_report`` and its private
 writers); it composes the pure parts (compute, figures, methods) with the renderers and
@@ -12,12 +13,11 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from matplotlib.figure import Figure
-
 from studyapp.data.analysis.columns import COLUMN_DOCS
 from studyapp.data.analysis.compute import ReportTables, compute_tables
 from studyapp.data.analysis.csv_cells import neutralise_frame
-from studyapp.data.analysis.figures import boxplot_figure, png_bytes
+from studyapp.data.analysis.figures import PRINT_DPI, boxplot_figure, png_bytes
+from studyapp.data.analysis.latex import table_latex
 from studyapp.data.analysis.manipulation_text import summary_sentence
 from studyapp.data.analysis.methods import methods_paragraph, results_sentences
 from studyapp.data.analysis.path_figure import CAPTION as PATH_CAPTION
@@ -37,6 +37,7 @@ BOXPLOT_CAPTION = (
     "Speaking; boxes show quartiles, points are sessions hued by the combination with the "
     "other traits."
 )
+FIGURE_CAPTIONS = {"figure_boxplots": BOXPLOT_CAPTION, "figure_paths": PATH_CAPTION}
 
 
 @dataclass(frozen=True)
@@ -84,7 +85,7 @@ class _Stopwatch:
 
 @dataclass(frozen=True)
 class _ReportText:
-    """Everything the HTML and the PDF share, built once so the two renderings cannot differ."""
+    """Title, prose, table sections and footer: the content of the page and of the .tex tables."""
 
     title: str
     methods: str
@@ -126,25 +127,23 @@ def _report_text(data: ReportInput, tables: ReportTables, digest: str,
     )
 
 
-def _write_html(text: _ReportText, pngs: dict[str, bytes], tables: ReportTables, out_dir: Path) -> Path:
-    """report.html, self-contained: the figures go in inline as PNG bytes."""
-    html_path = out_dir / HTML_NAME
-    captions = {"figure_boxplots": BOXPLOT_CAPTION, "figure_paths": PATH_CAPTION}
-    html_path.write_text(
-        render_html(title=text.title, methods=text.methods, results=text.results, sections=text.sections,
-                    figures={name: (captions[name], png) for name, png in pngs.items()},
-                    footer=text.footer, glossary=glossary(tables)),
-        encoding="utf-8",
-    )
-    return html_path
+def _write_tex(sections: list[Section], out_dir: Path) -> list[Path]:
+    """Every table section as ``<stem>.tex`` (booktabs), named like its CSV."""
+    files: list[Path] = []
+    for section in sections:
+        path = out_dir / f"{section.id}.tex"
+        path.write_text(table_latex(section), encoding="utf-8")
+        files.append(path)
+    return files
 
 
-def _write_pdf(text: _ReportText, figs: dict[str, Figure], out_dir: Path) -> Path:
-    """report.pdf; takes the matplotlib figures themselves so the PDF keeps them as vector graphics."""
-    pdf_path = out_dir / PDF_NAME
-    render_pdf(pdf_path, title=text.title, methods=text.methods, results=text.results,
-               sections=text.sections, figures=figs, footer=text.footer)
-    return pdf_path
+def _page(text: _ReportText, pngs: dict[str, bytes], tables: ReportTables) -> str:
+    """The report page, self-contained (the figure inline as PNG bytes): report.html, and the
+    source of report.pdf."""
+    return render_html(title=text.title, methods=text.methods, results=text.results,
+                       sections=text.sections,
+                       figures={name: (FIGURE_CAPTIONS[name], png) for name, png in pngs.items()},
+                       footer=text.footer, glossary=glossary(tables))
 
 
 def generate_report(
@@ -169,7 +168,7 @@ def generate_report(
     report(0.45, "drawing figures")
     figs = {"figure_boxplots": boxplot_figure(tables.sessions, seed=data.seed),
             "figure_paths": path_figure(data.paths, tables.sessions)}
-    pngs = {name: png_bytes(fig) for name, fig in figs.items()}
+    pngs = {name: png_bytes(fig, dpi=PRINT_DPI) for name, fig in figs.items()}
     for name, file in (("figure_boxplots", BOXPLOT_NAME), ("figure_paths", PATH_FIGURE_NAME)):
         (out_dir / file).write_bytes(pngs[name])
         files.append(out_dir / file)
@@ -177,11 +176,15 @@ def generate_report(
 
     report(0.6, "writing report.html")
     text = _report_text(data, tables, digest, versions)
-    files.append(_write_html(text, pngs, tables, out_dir))
+    files.extend(_write_tex(text.sections, out_dir))
+    page = _page(text, pngs, tables)
+    (out_dir / HTML_NAME).write_text(page, encoding="utf-8")
+    files.append(out_dir / HTML_NAME)
     watch.lap("html")
 
     report(0.75, "writing report.pdf")
-    files.append(_write_pdf(text, figs, out_dir))
+    render_pdf(out_dir / PDF_NAME, page)
+    files.append(out_dir / PDF_NAME)
     watch.lap("pdf")
 
     timings = watch.finish()
