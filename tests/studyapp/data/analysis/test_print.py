@@ -123,9 +123,10 @@ def test_every_table_has_its_section_in_the_pdf(report):
     out, _, _ = report
     flat = squash(" ".join(pdf_pages(out / "report.pdf")))
     for title in ("Sample", "Reliability", "Table3—Not-SpeakingvsSpeaking",
-                  "Table4—combination", "Table5—polesvs", "Table6—themes"):
+                  "Table4—combination", "Table5—polesvs", "Table6—themes",
+                  "Didtherobotexpressthedesignedpersonality?"):
         assert title in flat, title
-    assert len(TABLE_FILES) == 7
+    assert len(TABLE_FILES) == 8
 
 
 def test_without_weasyprint_the_researcher_is_told_and_keeps_the_html(tmp_path, monkeypatch):
