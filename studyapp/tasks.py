@@ -15,7 +15,7 @@ from django.utils import timezone
 from studyapp.celery import CHECK_INTERRUPTED_EVERY_S, PRUNE_JOBS_EXPIRES_S
 from studyapp.data import jobs
 from studyapp.design.dropouts import participants_drop_inactive
-from studyapp.infra import queue
+from studyapp.infra import model_training, queue
 from studyapp.live import bus as events_bus
 from studyapp.live.abandonment import sessions_check_abandoned
 from studyapp.live.admission import admission_advance
@@ -71,6 +71,14 @@ def check_interrupted() -> list[int]:
 def prune_jobs() -> list[str]:
     """Periodic (beat): report/export/pilot jobs untouched for PERSONALAB_JOBS_KEEP_DAYS go."""
     return jobs.jobs_prune(older_than_s=jobs.jobs_keep_days() * 86400)
+
+
+@shared_task(name=queue.TRAIN_GENERATOR, ignore_result=True)
+def train_generator() -> dict[str, object]:
+    """The Personality Generator's first training (``make run`` or the dashboard's retry queue it);
+    a second one while it runs, or once the model exists, does nothing."""
+    status = model_training.train_once()
+    return {"state": status.state, "error": status.error}
 
 
 @shared_task(name=queue.DROP_INACTIVE)

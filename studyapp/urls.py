@@ -7,7 +7,7 @@ from django.contrib.auth import views as auth_views
 from django.urls import include, path
 from django.views.generic import RedirectView
 
-from studyapp.views import audit, coding, dashboard, data, join, monitor, responses
+from studyapp.views import audit, coding, dashboard, data, generator, join, monitor, responses
 
 dashboard_patterns = (
     [
@@ -45,6 +45,8 @@ dashboard_patterns = (
         path("studies/<slug:slug>/coding/assign/", coding.code_assign, name="code_assign"),
         path("studies/<slug:slug>/coding/unassign/", coding.code_unassign, name="code_unassign"),
         path("studies/<slug:slug>/audit/", audit.audit_log, name="audit_log"),
+        path("generator/", generator.generator_status, name="generator_status"),
+        path("generator/retry/", generator.generator_retry, name="generator_retry"),
     ],
     "dashboard",
 )

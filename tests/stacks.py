@@ -69,15 +69,17 @@ class LiveStack:
 def private_stack(var: Path, *, env: Mapping[str, str] | None = None, concurrency: int = 2, beat: bool = False,
                   train_generator: bool = False, worker_timeout: float = 60.0,
                   plan: Any = None) -> Iterator[LiveStack]:
-    """Migrate, optionally train a quick Personality Generator (so sessions use the model, not the
-    rule-based fallback), start Redis, the workers and daphne; stop all. Workers: one serving every
-    queue (`concurrency` processes), or with a ``plan`` (``infra.capacity.WorkerPlan``) one per
-    queue as ``make run`` starts them."""
+    """Migrate, optionally train a quick Personality Generator (so sessions use the model; without
+    it they use the rule mapping, asked for by ``PERSONALAB_GENERATOR=rules``), start Redis, the
+    workers and daphne; stop all. Workers: one serving every queue (`concurrency` processes), or
+    with a ``plan`` (``infra.capacity.WorkerPlan``) one per queue as ``make run`` starts them."""
     from studyapp.infra.stack import Stack  # it reads the var dir from ``env``: os.environ stays untouched
 
     full = {k: v for k, v in os.environ.items() if k not in ("DATABASE_URL", "REDIS_URL")}
     full.update(PERSONALAB_VAR_DIR=str(var), PYTHONPATH=str(ROOT), DJANGO_SETTINGS_MODULE="studyapp.settings",
                 CELERY_CONCURRENCY=str(concurrency), **(env or {}))
+    if not train_generator:  # no model: the robot plays with the rule mapping, asked for explicitly
+        full.setdefault("PERSONALAB_GENERATOR", "rules")
     stack = Stack(env=full, log_dir=var / "logs")
     live = LiveStack(var=var, env=full, port=free_port(), stack=stack)
     live.manage("migrate", "--verbosity", "0")

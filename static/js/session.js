@@ -17,7 +17,7 @@
   const state = {
     lastSeq: 0, replaying: true, ws: null, retry: 0, status: "", turn: "robot",
     board: ".........", webcam: false, lang: root.dataset.lang || "en", timer: null, camera: null,
-    viewerLoaded: false, attempt: 0,
+    viewerLoaded: false, attempt: 0, gettingReady: "", unavailable: false,
   };
 
   // --- rendering ------------------------------------------------------------------------------
@@ -58,7 +58,8 @@
     const s = state.status;
     $("#live-start").hidden = s !== "scheduled";
     if (s === "paused") banner(T.paused, "warn");
-    else if (s === "interrupted") banner(T.interrupted, "warn");
+    else if (s === "interrupted") banner(state.unavailable ? T.robot_unavailable : T.interrupted, "warn");
+    else if (s === "running" && state.gettingReady) banner(state.gettingReady, "info");
     else if (s === "aborted") banner(T.aborted, "warn");
     else if (s === "questionnaire" || s === "completed") banner(T.done, "ok");
     else if (s === "scheduled") banner(T.ready, "");
@@ -121,7 +122,7 @@
     state.lastSeq = ev.seq;
     const p = ev.payload || {};
     switch (ev.kind) {
-      case "start": state.attempt = ev.attempt; state.board = "........."; state.turn = "robot";
+      case "start": state.gettingReady = ""; state.attempt = ev.attempt; state.board = "........."; state.turn = "robot";
         renderBoard(); break;
       case "status": state.status = p.status; showStatus();
         if (p.status === "questionnaire" && !state.replaying) setTimeout(() => location.reload(), 1500);
@@ -150,6 +151,12 @@
         if (state.humanTurnOpen) { state.turn = "human"; renderBoard(); } // the turn is still theirs
       }
       else if (msg.kind === "board") setBoard(msg.board);
+      else if (msg.kind === "robot_getting_ready") {
+        // The robot's Personality Generator is still training (first start): the game starts by itself.
+        state.gettingReady = T.robot_getting_ready.replace("{percent}", String(Math.round(100 * (msg.fraction || 0))));
+        $("#live-start").hidden = true;
+        banner(state.gettingReady, "info");
+      } else if (msg.kind === "robot_unavailable") { state.unavailable = true; banner(T.robot_unavailable, "warn"); }
     } else if (msg.type === "ack" && msg.what === "move") { state.turn = "robot"; renderBoard(); }
     else if (msg.type === "error") banner(msg.message, "warn");
     else if (msg.type === "waiting") {

@@ -21,6 +21,7 @@ from studyapp.infra.routing import (  # noqa: F401 - the names services use, re-
     RUN_PILOT,
     RUN_POWER,
     RUN_SESSION,
+    TRAIN_GENERATOR,
 )
 
 

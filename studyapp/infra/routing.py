@@ -18,6 +18,7 @@ BUILD_REPORT = "studyapp.build_report"
 BUILD_EXPORT = "studyapp.build_export"
 RUN_PILOT = "studyapp.run_pilot"
 RUN_POWER = "studyapp.run_power"
+TRAIN_GENERATOR = "studyapp.train_generator"
 
 LIVE = "live"
 JOBS = "jobs"
@@ -31,6 +32,7 @@ TASK_QUEUES: dict[str, str] = {
     BUILD_REPORT: JOBS,
     RUN_PILOT: JOBS,
     RUN_POWER: JOBS,
+    TRAIN_GENERATOR: JOBS,
     CHECK_INTERRUPTED: MAINTENANCE,
     PRUNE_JOBS: MAINTENANCE,
     DROP_INACTIVE: MAINTENANCE,

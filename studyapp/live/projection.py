@@ -40,6 +40,8 @@ TURNS = frozenset({"robot", "human"})
 NOTICE_FIELDS: Mapping[str, tuple[str, ...]] = {
     "move_refused": ("cell", "message"),
     "board": ("board",),
+    "robot_getting_ready": ("fraction", "eta_s"),
+    "robot_unavailable": (),
 }
 #: What the participant's greeting keeps of the session summary.
 SUMMARY_FIELDS = ("index", "status", "language", "webcam", "last_seq")

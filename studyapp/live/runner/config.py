@@ -24,11 +24,14 @@ class LiveConfig:
     realtime: bool = True             # pybullet: pace the arm to the wall clock
     physics_hz: float = 240.0         # pybullet: physics rate (pilots: a coarse divisor of 240)
     memo_board: bool = False          # pybullet: re-render the board only if the scene changed
+    generator: str = "model"          # model (real sessions wait for the trained one) | rules (explicit)
+    model_wait_s: float = 1800.0      # how long a session waits for the generator's first training
 
     @classmethod
     def from_env(cls) -> LiveConfig:
         """Read PERSONALAB_EMBODIMENT, _VIEWER, _PLANNER, _HEARTBEAT_S, _STALE_S, _UNCLAIMED_S, _TEXT_PACE,
-        _REALTIME."""
+        _REALTIME,
+        _GENERATOR, _MODEL_WAIT_S."""
         env = os.environ
         return cls(
             embodiment=env.get("PERSONALAB_EMBODIMENT", "pybullet"),
@@ -39,6 +42,8 @@ class LiveConfig:
             unclaimed_after_s=float(env.get("PERSONALAB_UNCLAIMED_S", "120")),
             text_pace=float(env.get("PERSONALAB_TEXT_PACE", "0")),
             realtime=env.get("PERSONALAB_REALTIME", "1") != "0",
+            generator=env.get("PERSONALAB_GENERATOR", "model"),
+            model_wait_s=float(env.get("PERSONALAB_MODEL_WAIT_S", "1800")),
         )
 
 

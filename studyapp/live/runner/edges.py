@@ -16,7 +16,7 @@ from typing import Any
 from django.conf import settings
 
 from cognition.events import Event
-from cognition.generator import default_generator
+from cognition.generator import default_generator, model_available
 from cognition.generator.store import MANIFEST_FILE
 from cognition.parameters import ParameterGenerator
 from cognition.personality import Personality
@@ -34,9 +34,10 @@ _GENERATOR: ParameterGenerator | None = None
 
 
 def shared_generator() -> ParameterGenerator:
-    """One Personality Generator per worker process: loading the model is the slow part."""
+    """One Personality Generator per worker process: loading the model is the slow part. A process
+    that started before the first training finished picks the model up once it is written."""
     global _GENERATOR
-    if _GENERATOR is None:
+    if _GENERATOR is None or (getattr(_GENERATOR, "model_dir", None) is None and model_available()):
         _GENERATOR = default_generator()
     return _GENERATOR
 
@@ -55,12 +56,13 @@ def generator_label(generator: ParameterGenerator) -> str:
 
 
 def start_payload(*, session: Session, personality: Personality, verbal: bool, prospection: Any, comfort: Any,
-                  resumed: bool, embodiment: str, memory_from: int | None = None) -> dict[str, Any]:
+                  resumed: bool, embodiment: str, memory_from: int | None = None,
+                  generator: ParameterGenerator | None = None) -> dict[str, Any]:
     """The ``start`` event every game records first (live or pilot): what the robot is and begins with,
     and the study's design choices that shape it (pole rule, memory carried over from which session)."""
     study = session.participant.study
     return {
-        "generator": generator_label(shared_generator()),
+        "generator": generator_label(generator or shared_generator()),
         "personality": personality.as_text(), "weights": personality.to_dict(),
         "condition": session.participant.condition.key, "verbal": verbal, "seed": int(session.seed),
         "attempt": session.attempt, "language": study.language,

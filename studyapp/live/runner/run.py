@@ -24,6 +24,7 @@ from cognition.assembly import DispatcherEdges, build_dispatcher
 from cognition.clock import WallClock
 from cognition.dispatcher import Dispatcher, DispatcherError
 from cognition.embodiment import BoardObservation
+from cognition.parameters import ParameterGenerator
 from cognition.perception.user import CameraPerception, StatePerception, WizardPerception
 from cognition.personality import Personality
 from studyapp.infra.config import viewer_address
@@ -33,9 +34,10 @@ from studyapp.live import selectors as live_selectors
 from studyapp.live import state as live_state
 from studyapp.live.runner.config import ERR_LOST, LiveConfig, SessionStopped
 from studyapp.live.runner.controls import Controls
-from studyapp.live.runner.edges import EventSink, build_embodiment, build_sentences, shared_generator, start_payload
+from studyapp.live.runner.edges import EventSink, build_embodiment, build_sentences, start_payload
 from studyapp.live.runner.embodiment import LiveEmbodiment, restore_board
 from studyapp.live.runner.human import RedisHumanPlayer
+from studyapp.live.runner.model_wait import RobotUnavailable, robot_generator
 from studyapp.live.runner.threads import FrameFeeder, Heartbeat
 from studyapp.models import Session
 
@@ -93,7 +95,15 @@ def run_live_session(session_id: int, *, config: LiveConfig | None = None,
     session = lifecycle.session_claim(session_id=session_id, worker=worker, stale_after_s=config.stale_after_s)
     if session is None:
         return RunOutcome(session_id, "skipped", "not running or held by a live worker")
-    run = _build(session, config, worker)
+    try:
+        generator = robot_generator(session.pk, worker, config=config, pilot=session.participant.pilot,
+                                    lost=threading.Event())
+    except RobotUnavailable as exc:
+        lifecycle.session_interrupt(session_id=session.pk, reason=str(exc), worker=worker)
+        return RunOutcome(session_id, "interrupted", str(exc))
+    if generator is None:
+        return RunOutcome(session_id, "lost", "the session stopped while the robot was getting ready")
+    run = _build(session, config, worker, generator)
     try:
         outcome = _play(run)
     finally:
@@ -118,7 +128,7 @@ def _start_viewer(session: Session, config: LiveConfig) -> Any:
         return None
 
 
-def _build(claimed: Session, config: LiveConfig, worker: str) -> LiveRun:
+def _build(claimed: Session, config: LiveConfig, worker: str, generator: ParameterGenerator) -> LiveRun:
     """Every part of the run, from the session's row: nothing is started yet."""
     session = Session.objects.select_related("participant__study", "participant__condition",
                                              "personality").get(pk=claimed.pk)
@@ -141,7 +151,7 @@ def _build(claimed: Session, config: LiveConfig, worker: str) -> LiveRun:
     human = RedisHumanPlayer(session.pk, emit=sink.session_event, controls=controls,
                              reminder_s=float(study.human_turn_reminder_s),
                              timeout_s=float(study.human_turn_timeout_s), poll_s=config.poll_s)
-    edges = DispatcherEdges(embodiment=embodiment, human=human, perception=wizard, generator=shared_generator(),
+    edges = DispatcherEdges(embodiment=embodiment, human=human, perception=wizard, generator=generator,
                             clock=clock, emit=sink, sentences=build_sentences(verbal, seed, sink.llm_failure),
                             language=study.language)
     run = LiveRun(session=session, config=config, worker=worker, personality=Personality.parse(
@@ -175,7 +185,7 @@ def _start(run: LiveRun) -> Dispatcher:
     run.sink.session_event("start", start_payload(
         session=session, personality=run.personality, verbal=verbal, prospection=dispatcher.prospection,
         comfort=dispatcher.comfort, resumed=bool(snapshot), embodiment=run.embodiment_name,
-        memory_from=memory_from))
+        memory_from=memory_from, generator=run.edges.generator))
     return dispatcher
 
 

@@ -49,7 +49,6 @@ class Command(BaseCommand):
             if not Study.objects.exists():
                 call_command("seed_demo", stdout=self.stdout)
             ensure_experimenter(self.stdout)
-            self._train_generator_once()
         stack = Stack()
         try:
             stack.start_redis()
@@ -60,6 +59,7 @@ class Command(BaseCommand):
             stack.start_daphne(host=host, port=port)
             self.stdout.write(self.style.SUCCESS(f"PersonaLab is running at http://{host}:{port}/  (Ctrl-C stops it)"))
             self.stdout.write(f"ready in {time.monotonic() - t0:.1f} s; logs in {stack.log_dir}")
+            self._train_generator_in_background()
             stack.serve_forever(lambda dead: self.stderr.write(
                 f"{', '.join(dead)} stopped unexpectedly; see {stack.log_dir}. Shutting down."))
         except KeyboardInterrupt:
@@ -69,15 +69,16 @@ class Command(BaseCommand):
             stack.stop()
             self.stdout.write("Stopped.")
 
-    def _train_generator_once(self) -> None:
-        """The Personality Generator is trained locally the first time (no model hub)."""
-        from cognition.generator.store import model_available
+    def _train_generator_in_background(self) -> None:
+        """The Personality Generator is trained locally the first time (no model hub), as a job once
+        the dashboard is up: the banner shows its progress and sessions wait for it."""
+        from studyapp.infra.model_job import training_enqueue
 
-        if model_available():
+        status = training_enqueue()
+        if status is None:
             return
-        self.stdout.write("No trained Personality Generator yet: training it once (a few minutes, offline)…")
-        try:
-            call_command("train_generator", stdout=self.stdout)
-        except Exception as exc:  # the app still runs, with the rule-based mapping, and says so
-            self.stderr.write(f"Training the Personality Generator failed ({exc}); sessions use the rule-based "
-                              "mapping until `python manage.py train_generator` succeeds.")
+        if status.state == "failed":
+            self.stderr.write(f"The Personality Generator could not be trained: {status.error}")
+        else:
+            self.stdout.write("No trained Personality Generator yet: training it in the background (a few "
+                              "minutes, offline); the dashboard shows its progress, sessions wait for it.")

@@ -17,7 +17,8 @@ from studyapp.models import Session, SessionEvent
 pytestmark = pytest.mark.django_db(transaction=True)
 
 # The heartbeat thread stays idle: the in-memory test database is not shared between threads.
-CONFIG = LiveConfig(embodiment="text", viewer=False, heartbeat_s=3600, stale_after_s=5, poll_s=0.02)
+# The rule mapping, asked for explicitly: these games need no trained model.
+CONFIG = LiveConfig(embodiment="text", viewer=False, heartbeat_s=3600, stale_after_s=5, poll_s=0.02, generator="rules")
 
 
 def _start(participant) -> Session:

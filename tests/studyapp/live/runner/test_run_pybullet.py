@@ -45,7 +45,8 @@ def test_pybullet_session_streams_frames_and_stops_on_abort(redis, participant, 
             time.sleep(0.02)
 
     threading.Thread(target=bot, daemon=True).start()
-    config = LiveConfig(embodiment="pybullet", viewer=True, realtime=False, heartbeat_s=3600, poll_s=0.02)
+    config = LiveConfig(embodiment="pybullet", viewer=True, realtime=False, heartbeat_s=3600, poll_s=0.02,
+                        generator="rules")
     try:
         outcome = run_live_session(session.pk, config=config, worker="w-pb")
     finally:
@@ -90,7 +91,7 @@ def test_a_whole_arm_session_stores_its_paths_and_its_behaviour_is_exported(redi
     stop = threading.Event()
     clicking_bot(session.pk, stop, [])
     config = LiveConfig(embodiment="pybullet", viewer=False, realtime=False, physics_hz=30, memo_board=True,
-                        heartbeat_s=3600, poll_s=0.02)
+                        heartbeat_s=3600, poll_s=0.02, generator="rules")
     try:
         assert run_live_session(session.pk, config=config, worker="w-pb").result == "completed"
     finally:
