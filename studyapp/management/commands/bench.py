@@ -28,6 +28,8 @@ PARTS: dict[str, str] = {
     "pages": "studyapp.bench.pages",
     "join": "studyapp.bench.join",
     "faults": "studyapp.bench.faults",
+    "first_start": "studyapp.bench.first_start",
+    "admission": "studyapp.bench.admission",
 }
 
 
