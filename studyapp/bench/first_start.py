@@ -38,12 +38,22 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
-@contextmanager
-def runstack_process(var: Path, port: int, extra: Mapping[str, str] | None = None) -> Iterator[subprocess.Popen[bytes]]:
-    """``manage.py runstack`` on a private var/ and port, stopped (Ctrl-C, then its group) at exit."""
+ADMIN_PASSWORD = "first-start-bench"
+
+
+def runstack_env(var: Path, extra: Mapping[str, str] | None = None) -> dict[str, str]:
+    """The environment of a private ``runstack``: its own var/, the embedded Redis and SQLite."""
     env = {k: v for k, v in os.environ.items() if k not in ("DATABASE_URL", "REDIS_URL")}
     env.update(PERSONALAB_VAR_DIR=str(var), PYTHONPATH=str(BASE_DIR), DJANGO_SETTINGS_MODULE="studyapp.settings",
-               PERSONALAB_ADMIN_PASSWORD="first-start-bench", **(extra or {}))
+               PERSONALAB_ADMIN_USER="admin", PERSONALAB_ADMIN_PASSWORD=ADMIN_PASSWORD, **(extra or {}))
+    return env
+
+
+@contextmanager
+def runstack_process(var: Path, port: int, extra: Mapping[str, str] | None = None) -> Iterator[subprocess.Popen[bytes]]:
+    """``manage.py runstack`` on a private var/ and port, stopped (Ctrl-C, then its group) at exit;
+    its output goes to ``<var>-runstack.log`` beside the var dir."""
+    env = runstack_env(var, extra)
     log = open(var.parent / f"{var.name}-runstack.log", "wb")
     proc = subprocess.Popen([sys.executable, "manage.py", "runstack", "--port", str(port)], cwd=BASE_DIR, env=env,
                             stdout=log, stderr=subprocess.STDOUT, start_new_session=True)

@@ -52,14 +52,17 @@ class Command(BaseCommand):
         stack = Stack()
         try:
             stack.start_redis()
+            # The dashboard first: a researcher sees the login page while the workers boot (a Start
+            # pressed meanwhile waits in the broker) and the generator trains.
+            stack.start_daphne(host=host, port=port)
+            self.stdout.write(self.style.SUCCESS(f"PersonaLab is running at http://{host}:{port}/  (Ctrl-C stops it)"))
+            self.stdout.write(f"web server up in {time.monotonic() - t0:.1f} s")
+            self._train_generator_in_background()
             plan = worker_plan()
             stack.start_workers(plan, beat=True)
             self.stdout.write(f"workers: {plan.live} live-session slots, {plan.jobs} for jobs, "
                               f"{plan.maintenance} for the periodic checks")
-            stack.start_daphne(host=host, port=port)
-            self.stdout.write(self.style.SUCCESS(f"PersonaLab is running at http://{host}:{port}/  (Ctrl-C stops it)"))
             self.stdout.write(f"ready in {time.monotonic() - t0:.1f} s; logs in {stack.log_dir}")
-            self._train_generator_in_background()
             stack.serve_forever(lambda dead: self.stderr.write(
                 f"{', '.join(dead)} stopped unexpectedly; see {stack.log_dir}. Shutting down."))
         except KeyboardInterrupt:
