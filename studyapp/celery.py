@@ -6,9 +6,11 @@ import os
 
 from celery import Celery
 
+from studyapp.infra import broker_compat
 from studyapp.infra.routing import CHECK_INTERRUPTED, DROP_INACTIVE, MAINTENANCE, PRUNE_JOBS
 
 os.environ.setdefault("DJANGO_SETTINGS_MODULE", "studyapp.settings")
+broker_compat.apply()  # a broker restart must not stop the worker (see the module)
 
 app = Celery("personalab")
 app.config_from_object("django.conf:settings", namespace="CELERY")

@@ -49,5 +49,5 @@ def test_redis_restarted_mid_game_the_game_recovers(faulty):
 def test_after_the_restart_a_new_game_runs_through_the_new_redis(faulty):
     who = enroll(faulty, "faults-redis-after")
     seen = asyncio.run(play(faulty, who["token"]))
-    assert seen["events"][-1]["payload"]["status"] == "questionnaire"
+    assert seen["events"][-1]["payload"]["status"] == "questionnaire", seen["events"][-1]
     assert stored(faulty, who["session"])["status"] == "questionnaire"

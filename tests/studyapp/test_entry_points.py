@@ -15,7 +15,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 BEFORE_SETUP = ("studyapp.pilot.simulate", "studyapp.bench.load", "studyapp.bench.live_load", "studyapp.bench.pages",
-                "studyapp.bench.live", "studyapp.bench.pilot")
+                "studyapp.bench.live", "studyapp.bench.pilot", "studyapp.bench.admission", "studyapp.bench.first_start")
 
 
 @pytest.mark.parametrize("module", BEFORE_SETUP)

@@ -13,6 +13,8 @@ from studyapp.live.inputs import MOVE_BAD_CELL, MOVE_CELL_TAKEN
 from studyapp.live.lifecycle import PAUSED_BY_TIMEOUT, session_pause, session_unpause
 from studyapp.live.runner.controls import Controls
 
+REPUBLISH_CHECK_S = 1.0
+
 
 class RedisHumanPlayer:
     """Waits for the participant's click (BLPOP on the session's move list).
@@ -33,6 +35,7 @@ class RedisHumanPlayer:
         self.reminder_s = reminder_s
         self.timeout_s = timeout_s
         self.poll_s = poll_s
+        self._checked_at = 0.0
         self._notice = notice or (lambda n: events_bus.publish_notice(session_id, n))
         self._pop = pop or (lambda timeout: live_state.pop_move(session_id, timeout))
 
@@ -51,6 +54,7 @@ class RedisHumanPlayer:
                 cell = self._pop(self.poll_s)
                 waited = time.monotonic() - start
                 if cell is None:
+                    self._still_published(text)
                     if not reminded and waited >= self.reminder_s:
                         reminded = True
                         self.emit("reminder", {"waited_s": round(waited, 1)})
@@ -72,3 +76,13 @@ class RedisHumanPlayer:
                 return cell
         finally:
             live_state.set_state(self.session_id, turn="robot")
+
+    def _still_published(self, text: str) -> None:
+        """A Redis that restarted empty lost the open turn, and the web side would refuse every
+        click as "the robot's turn": publish it again (checked about once a second)."""
+        now = time.monotonic()
+        if now - self._checked_at < REPUBLISH_CHECK_S:
+            return
+        self._checked_at = now
+        if not live_state.get_state(self.session_id):
+            live_state.set_state(self.session_id, turn="human", board=text)
