@@ -1,27 +1,51 @@
 """A worker must outlive a restart of the broker: one guard around kombu's Redis transport.
 
 With kombu 5.7 / celery 5.7, when the Redis broker goes away while a task with ``acks_late`` runs
-(every live game does), the worker's consumer collects the broken connection (which detaches the
-transport) and then closes it again; the second close asks the channel to put its unacknowledged
-messages back, builds a new connection pool from the detached transport, and dies with
-``AttributeError: 'NoneType' object has no attribute 'hostname'`` — an "Unrecoverable error" that
-stops the whole worker, its running games with it, and with it ``make run``
-(tests/faults/test_redis_restart.py showed it). There is nothing to put back through a detached
-transport: the messages stay in Redis's unacked set, from which the next connection's visibility
-sweep restores them as kombu always does (and a Redis that restarted empty holds none). So when
-the transport is detached, the restore is skipped and said in the log; every other case runs
-kombu's own code unchanged.
+(every live game does), the worker's consumer collects the broken connection, which detaches the
+transport from its channels, and reconnects with new ones. Two things then still reach the old
+channel and die with an ``AttributeError`` (``'NoneType' object has no attribute 'hostname'`` /
+``'client'``) while building a connection pool from the detached transport: closing it (which puts
+its unacknowledged messages back) and acknowledging, when the game ends, the message it delivered.
+Either is an "Unrecoverable error" that stops the whole worker, its running games with it, and
+with it ``make run`` (tests/faults/test_redis_restart.py showed both). Nothing can go through a
+detached transport: an unacknowledged message stays in Redis's unacked set, where the next
+connection's visibility sweep restores it as kombu always does (a redelivered ``run_session`` of a
+finished game does nothing), and a Redis that restarted empty holds none. So on a detached channel
+these three steps are skipped and said in the log; every other case runs kombu's own code.
 """
 
 from __future__ import annotations
 
+import functools
 import logging
+from collections.abc import Callable
 from typing import Any
 
 log = logging.getLogger(__name__)
 
-SKIPPED = ("the broker connection is gone: %d unacknowledged message(s) stay in Redis for the next "
-           "connection to restore")
+SKIPPED = "the broker connection is gone: %s skipped; the message(s) stay in Redis for the next connection"
+GUARDED = ("restore_unacked", "ack", "reject")
+
+
+def _detached(qos: Any) -> bool:
+    """The channel's transport was taken away (its connection was collected after an error)."""
+    transport = getattr(qos.channel, "connection", None)
+    return getattr(transport, "client", None) is None
+
+
+def _guard(name: str, original: Callable[..., Any]) -> Callable[..., Any]:
+    @functools.wraps(original)
+    def guarded(self: Any, *args: Any, **kwargs: Any) -> Any:
+        client = kwargs.get("client", args[0] if name == "restore_unacked" and args else None)
+        if client is None and _detached(self):
+            log.warning(SKIPPED, f"{name} of {len(self._delivered)} unacknowledged message(s)")
+            if name == "restore_unacked":
+                self._delivered.clear()
+            return None
+        return original(self, *args, **kwargs)
+
+    guarded._personalab_original = original  # type: ignore[attr-defined]
+    return guarded
 
 
 def apply() -> None:
@@ -30,18 +54,7 @@ def apply() -> None:
         from kombu.transport.redis import QoS
     except ImportError:  # the redis transport is not installed: nothing to guard
         return
-    if getattr(QoS.restore_unacked, "_personalab_guard", False):
-        return
-    original = QoS.restore_unacked
-
-    def restore_unacked(self: Any, client: Any = None) -> Any:
-        transport = getattr(self.channel, "connection", None)
-        if client is None and getattr(transport, "client", None) is None:
-            log.warning(SKIPPED, len(self._delivered))
-            self._delivered.clear()
-            return None
-        return original(self, client)
-
-    restore_unacked._personalab_guard = True  # type: ignore[attr-defined]
-    restore_unacked._personalab_original = original  # type: ignore[attr-defined]
-    QoS.restore_unacked = restore_unacked
+    for name in GUARDED:
+        method = getattr(QoS, name)
+        if not hasattr(method, "_personalab_original"):
+            setattr(QoS, name, _guard(name, method))

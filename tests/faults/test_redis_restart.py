@@ -6,7 +6,8 @@ What survives, asserted: the worker and daphne reconnect by themselves (no proce
 Redis), the participant's page reconnects and replays from its last seq, the open human turn is
 answered, the game goes on to its end, every stored ``seq`` is 1..n with no gap or duplicate, and
 the page holds exactly its projection of the stored record. The stack's periodic checks and a new
-game work afterwards.
+game works afterwards: the worker that held the game through the restart is still alive (kombu
+used to stop it, see ``studyapp/infra/broker_compat.py``).
 """
 
 from __future__ import annotations
@@ -51,3 +52,4 @@ def test_after_the_restart_a_new_game_runs_through_the_new_redis(faulty):
     seen = asyncio.run(play(faulty, who["token"]))
     assert seen["events"][-1]["payload"]["status"] == "questionnaire", seen["events"][-1]
     assert stored(faulty, who["session"])["status"] == "questionnaire"
+    assert all(p.poll() is None for _, p in faulty.stack.procs)  # the workers outlived the old game's ack

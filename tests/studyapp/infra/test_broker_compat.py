@@ -58,13 +58,28 @@ def test_without_the_guard_kombu_crashes_on_a_detached_transport(broker):
 def test_a_detached_transport_skips_the_restore_instead_of_crashing(broker, caplog):
     broker_compat.apply()
     broker_compat.apply()  # idempotent: one guard
-    assert QoS.restore_unacked._personalab_guard
+    assert not hasattr(QoS.restore_unacked._personalab_original, "_personalab_original")
     conn, channel = _unacked_channel(broker)
     conn._do_close_transport()  # what Connection.collect() leaves behind
     with caplog.at_level("WARNING"):
         channel.close()  # restores unacked messages first: the step that raised before
-    assert "1 unacknowledged message(s) stay in Redis" in caplog.text
+    assert "restore_unacked of 1 unacknowledged message(s)" in caplog.text
     assert not channel.qos._delivered
+
+
+def test_acknowledging_through_a_detached_transport_is_skipped(broker, caplog):
+    """A game that ends after the reconnect acknowledges its message on the old channel."""
+    broker_compat.apply()
+    conn, channel = _unacked_channel(broker)
+    tag = next(iter(channel.qos._delivered))
+    conn._do_close_transport()
+    channel._disconnect_pools()
+    with pytest.raises(AttributeError):
+        QoS.ack._personalab_original(channel.qos, tag)  # kombu's own ack: the worker's crash
+    with caplog.at_level("WARNING"):
+        channel.qos.ack(tag)
+    assert "ack of 1 unacknowledged message(s) skipped" in caplog.text
+    channel.qos._delivered.clear()
 
 
 def test_with_the_transport_attached_kombu_restores_as_always(broker):
