@@ -122,7 +122,8 @@
     state.lastSeq = ev.seq;
     const p = ev.payload || {};
     switch (ev.kind) {
-      case "start": state.gettingReady = ""; state.attempt = ev.attempt; state.board = "........."; state.turn = "robot";
+      case "start": if (state.gettingReady) { state.gettingReady = ""; banner("", ""); } // the robot is ready
+        state.unavailable = false; state.attempt = ev.attempt; state.board = "........."; state.turn = "robot";
         renderBoard(); break;
       case "status": state.status = p.status; showStatus();
         if (p.status === "questionnaire" && !state.replaying) setTimeout(() => location.reload(), 1500);
