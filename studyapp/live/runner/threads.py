@@ -15,11 +15,15 @@ log = logging.getLogger(__name__)
 
 
 class Heartbeat(threading.Thread):
-    """Beats every ``period`` seconds; sets ``lost`` when the session is no longer ours."""
+    """Beats every ``period`` seconds; sets ``lost`` when the session is no longer ours. Each beat
+    also re-advertises the session's 3D view if Redis lost it (a restarted Redis starts empty, and
+    the web server's proxy would answer 404 to the participant's reconnecting view)."""
 
-    def __init__(self, session_id: int, worker: str, period: float, lost: threading.Event) -> None:
+    def __init__(self, session_id: int, worker: str, period: float, lost: threading.Event,
+                 viewer: tuple[str, int] | None = None) -> None:
         super().__init__(name=f"heartbeat-{session_id}", daemon=True)
         self.session_id, self.worker, self.period, self.lost = session_id, worker, period, lost
+        self.viewer = viewer
         self.stopped = threading.Event()
 
     def run(self) -> None:
@@ -29,8 +33,18 @@ class Heartbeat(threading.Thread):
                 if not session_heartbeat(session_id=self.session_id, worker=self.worker):
                     self.lost.set()
                     return
+                self._advertise()
         finally:
             connection.close()
+
+    def _advertise(self) -> None:
+        if self.viewer is None:
+            return
+        try:
+            if live_state.viewer(self.session_id) is None:
+                live_state.set_viewer(self.session_id, *self.viewer)
+        except Exception:  # Redis is away for a moment: the next beat tries again
+            log.warning("could not re-advertise the 3D view of session %s", self.session_id, exc_info=True)
 
 
 class FrameFeeder(threading.Thread):
