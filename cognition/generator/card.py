@@ -8,6 +8,23 @@ from cognition.generator.dataset import Dataset
 from cognition.generator.evaluate import format_table
 
 
+def _heldout_paragraph(metrics: dict[str, object]) -> str:
+    """The hand-written held-out figure (issue 18), or why there is none."""
+    heldout = metrics.get("heldout")
+    if not isinstance(heldout, dict):
+        return "**Hand-written held-out phrasings.** Not evaluated (tests/data/ not installed)."
+    parts = [f"{k} {100 * v['exact_match']:.1f} %" for group in ("by_modality", "by_language",
+                                                                  "by_split")
+             for k, v in heldout[group].items()]
+    return (f"**Hand-written held-out phrasings** (tests/data/generator_heldout.toml, written "
+            f"independently of the templates, never trained on): "
+            f"{100 * heldout['exact_match']:.1f} % exact parameters over {heldout['n']} rows "
+            f"(target {100 * heldout['target']:.0f} %; rules "
+            f"{100 * float(metrics.get('heldout_rules_baseline') or 0):.1f} %); "
+            + ", ".join(parts) + f"; {len(heldout['misses'])} phrase(s) missed "
+            "(`python manage.py eval_generator` lists them).")
+
+
 def model_card(manifest: dict[str, object], metrics: dict[str, object], data: Dataset,
                losses: Sequence[float]) -> str:
     """What was trained, on what, how well, and what it must not be used for."""
@@ -23,7 +40,7 @@ def model_card(manifest: dict[str, object], metrics: dict[str, object], data: Da
     return f"""# PersonaLab Personality Generator — model card
 
 **What it does.** Maps a robot personality (C, E, A weights in [-1, 1], written as text such as
-`C+100 E-52 A+0`) and an action described in English to the behavioural parameters of that
+`C+100 E-52 A+0`) and an action described in English or Italian to the behavioural parameters of that
 action (paper §3.3/§3.6): volume, language style tags, amplitude, velocity, acceleration,
 trajectory. A parameter that does not apply to the action is null.
 
@@ -59,10 +76,13 @@ keyword-heuristic rule-based generator on the same rows):
 Targets (issue 5): exact match ≥ 95 % on held-out personalities, ≥ 90 % on held-out paraphrases.
 Meets targets: **{metrics.get("meets_targets")}**.
 
+{_heldout_paragraph(metrics)}
+
 **Inference.** Lean re-implementation of the encoder graph, int8 dynamic quantisation of the
 Linear layers, one thread, LRU cache per (personality at 0.01 resolution, action text).
 
-**Limits.** English action text only. Weights are read at 0.01 resolution, so a weight within
+**Limits.** English and Italian action text (Italian from its own phrasings, fewer than the
+English ones). Weights are read at 0.01 resolution, so a weight within
 0.005 of ±1/3 can differ from the rules. Actions that are both speech and movement were not in
 the training data. Not a model of human personality: a device to reproduce a documented mapping
 for any wording of an action.

@@ -13,6 +13,7 @@ import random
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
+from cognition.generator.heldout import reserved_texts
 from cognition.generator.mapping import GeneratorMapping, load_mapping, targets
 from cognition.generator.phrases import (
     Phrase,
@@ -55,7 +56,7 @@ class Example:
 class DatasetConfig:
     """Sizes of the synthetic data set; `quick` keeps only what a seconds-long run can learn."""
 
-    train_rows: int = 8000
+    train_rows: int = 12000
     random_train_vectors: int = 700
     random_heldout_vectors: int = 120
     near_threshold_share: float = 0.35
@@ -148,7 +149,7 @@ def build_dataset(
 
     catalogue = catalogue_phrases()
     train_para, heldout_para = split_paraphrases(
-        paraphrases(seed), cfg.heldout_paraphrase_fraction, seed)
+        paraphrases(seed, exclude=reserved_texts()), cfg.heldout_paraphrase_fraction, seed)
     train_phrases = catalogue + train_para
 
     # Catalogue phrases are what the dispatcher sends: oversample them, and the study vectors.

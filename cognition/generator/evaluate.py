@@ -2,6 +2,8 @@
 
 The splits are rebuilt from the seed and data config stored in the model's manifest, so
 `eval_generator` measures exactly the personalities and phrasings that training never saw.
+The template paraphrase split shares its vocabulary with training; the hand-written held-out
+phrasings (`heldout.py`, issue 18) are reported apart as `heldout`, the honest figure.
 """
 
 from __future__ import annotations
@@ -12,15 +14,18 @@ from pathlib import Path
 
 from cognition.generator.dataset import Dataset, DatasetConfig, Example, build_dataset
 from cognition.generator.errors import ERR_NO_MODEL, ModelNotTrainedError
+from cognition.generator.heldout import HELDOUT_PATH, load_heldout, score_heldout
 from cognition.generator.mapping import load_mapping, mapping_version
 from cognition.generator.rules import RuleBasedGenerator
 from cognition.generator.store import MANIFEST_FILE, model_available, resolve_model_dir
 from cognition.parameters import FIELDS, BehaviourParameters
+from cognition.personality import Personality
 
 #: Issue 5's targets for exact match.
 TARGETS: dict[str, float] = {"heldout_personalities": 0.95, "heldout_paraphrases": 0.90}
 
 Predictor = Callable[[Sequence[Example]], list[BehaviourParameters]]
+PairPredictor = Callable[[Sequence[tuple[Personality, str]]], list[BehaviourParameters]]
 
 
 def _same(field: str, predicted: BehaviourParameters, target: BehaviourParameters) -> bool:
@@ -49,7 +54,7 @@ def evaluate_splits(predict: Predictor, data: Dataset) -> dict[str, dict[str, ob
     return {name: score(predict(rows), rows) for name, rows in data.splits().items()}
 
 
-def _model_predictor(model_dir: Path) -> Predictor:
+def _model_predictor(model_dir: Path) -> tuple[Predictor, PairPredictor]:
     from cognition.generator.inference import PersonalityGenerator
 
     generator = PersonalityGenerator(model_dir, cache_size=0, threads=None)
@@ -57,7 +62,18 @@ def _model_predictor(model_dir: Path) -> Predictor:
     def predict(rows: Sequence[Example]) -> list[BehaviourParameters]:
         return generator.parameters_batch([(e.personality, e.action.text) for e in rows])
 
-    return predict
+    def predict_pairs(pairs: Sequence[tuple[Personality, str]]) -> list[BehaviourParameters]:
+        return generator.parameters_batch(list(pairs))
+
+    return predict, predict_pairs
+
+
+def evaluate_heldout(predict: PairPredictor, path: Path | None = None) -> dict[str, object] | None:
+    """Score on the hand-written held-out phrasings; None when the file is not installed."""
+    source = path or HELDOUT_PATH
+    if not source.is_file():
+        return None
+    return score_heldout(predict, load_heldout(source))
 
 
 def _rules_predictor() -> Predictor:
@@ -71,9 +87,15 @@ def _rules_predictor() -> Predictor:
 
 def evaluate_model(model_dir: Path, data: Dataset) -> dict[str, object]:
     """Model metrics plus the keyword-rule baseline (what the model must beat on paraphrases)."""
-    model = evaluate_splits(_model_predictor(model_dir), data)
+    predict, predict_pairs = _model_predictor(model_dir)
+    model = evaluate_splits(predict, data)
     baseline = evaluate_splits(_rules_predictor(), data)
+    rules = RuleBasedGenerator()
+    heldout = evaluate_heldout(predict_pairs)
+    rules_heldout = evaluate_heldout(rules.parameters_batch)  # type: ignore[arg-type]
     return {
+        "heldout": heldout,
+        "heldout_rules_baseline": None if rules_heldout is None else rules_heldout["exact_match"],
         "splits": model,
         "rules_baseline": {k: v["exact_match"] for k, v in baseline.items()},
         "targets": TARGETS,

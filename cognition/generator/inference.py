@@ -21,6 +21,7 @@ from cognition.generator.modality import normalise
 from cognition.generator.rules import check_input
 from cognition.generator.store import (
     MANIFEST_FILE,
+    READABLE_FORMATS,
     TOKENIZER_DIR,
     WEIGHTS_FILE,
     model_available,
@@ -114,6 +115,9 @@ class PersonalityGenerator:
 
         try:
             manifest = json.loads((self.model_dir / MANIFEST_FILE).read_text())
+            if manifest.get("format", 1) not in READABLE_FORMATS:
+                raise ValueError(f"model format {manifest.get('format')!r} is not one this "
+                                 f"version reads ({sorted(READABLE_FORMATS)})")
             if manifest.get("text_format") != TEXT_FORMAT:
                 raise ValueError(f"text format {manifest.get('text_format')!r} != {TEXT_FORMAT}")
             schema = LabelSchema.from_dict(manifest["schema"])

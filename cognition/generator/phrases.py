@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from cognition.actions import CATALOGUE
 from cognition.generator.mapping import Modality
 from cognition.generator.modality import action_modalities, normalise
+from cognition.generator.phrases_it import HAND_IT, templates_it
 
 Family = str  # "pick_place", "gesture", "utterance", "sound", "idle"
 
@@ -102,6 +103,18 @@ _HAND: dict[Family, tuple[str, ...]] = {
         "rotate the wrist back and forth",
         "hover the gripper over the board",
         "bow with the whole arm",
+        "greet the human by waving the gripper",
+        "wave hello to the user",
+        "rap on the board with the gripper",
+        "knock the gripper against the table",
+        "mime talking with the gripper",
+        "beckon the human closer with the arm",
+        "signal with the arm that it is the human's turn",
+        "point to the human's blocks",
+        "poke towards the human's side of the board",
+        "clap the gripper fingers together",
+        "make a sign with the arm that means stop",
+        "salute the participant with the arm",
     ),
     "utterance": (
         "tell the human it's their turn now",
@@ -149,6 +162,18 @@ _HAND: dict[Family, tuple[str, ...]] = {
         "congratulate the user on a good move",
         "whisper a short remark",
         "state that it is the human's move",
+        "talk about the blocks on the board",
+        "tell the human to move faster",
+        "say wave to the camera",
+        "say ding dong",
+        "say beep beep",
+        "tell the human where the arm will go next",
+        "describe the motion you just made",
+        "ask the human to raise their arm",
+        "comment on how the robot moved",
+        "chat about the game",
+        "speak up about fairness",
+        "say out loud which block you will pick",
     ),
     "sound": (
         "notify the human with a wave sound",
@@ -166,6 +191,12 @@ _HAND: dict[Family, tuple[str, ...]] = {
         "sound an alarm tone",
         "signal the human's turn with a tone",
         "play a sound effect",
+        "play a beep instead of speaking",
+        "make a sound like a bell",
+        "beep once",
+        "beep three times",
+        "chime softly",
+        "let a tone sound for the user",
     ),
     "idle": (
         "wait some seconds",
@@ -183,6 +214,11 @@ _HAND: dict[Family, tuple[str, ...]] = {
         "take a short pause",
         "remain motionless",
         "idle for a bit",
+        "don't move and don't speak",
+        "stay put",
+        "keep still and silent",
+        "just wait",
+        "do nothing while the human decides",
     ),
 }
 
@@ -206,31 +242,84 @@ _GESTURE_DIRS = ("horizontally", "vertically", "sideways", "up and down", "towar
                  "forwards", "backwards", "left and right", "in a circle", "sagittally",
                  "over the board", "")
 
+_NOUN_GESTURES = ("wave", "nod", "bow", "salute", "shrug", "thumbs-up sign", "little dance",
+                  "high five", "shake of the gripper", "sweep of the arm", "wave of the gripper",
+                  "jab", "beckoning sign", "pointing gesture")
+_NOUN_FRAMES = ("give the human a {adj}{g}", "do a {adj}{g}", "greet the user with a {adj}{g}",
+                "answer with a {adj}{g}", "say goodbye with a {adj}{g}",
+                "offer the participant a {adj}{g}", "respond to the human with a {adj}{g}",
+                "make a {adj}{g} towards the person")
+_NOUN_ADJ = ("", "friendly ", "quick ", "big ", "small ", "slow ", "cheerful ", "polite ",
+             "rude ", "lazy ")
+_POINT_VERBS = ("point at", "point to", "indicate", "gesture at", "reach towards", "tap",
+                "nudge", "poke")
+_POINT_TARGETS = ("the human's blocks", "the stock of pieces", "the empty cell", "the board",
+                  "the user's pile of bricks", "the next free square", "the participant",
+                  "the human's side of the table", "the corner of the grid")
+_ARM_VERBS = ("wave", "nod", "shake", "raise", "lower", "lift", "swing", "rotate", "twist", "tilt",
+              "flick", "wag", "rap", "tap", "drum", "jiggle", "sway", "flap")
+_ARM_PARTS = ("the arm", "the gripper", "the wrist", "the hand", "your arm", "the fingers",
+              "the end effector")
+_ARM_PURPOSES = ("", " as if saying hello", " to greet the human", " as a greeting", " to say yes",
+                 " as if to say no", " like someone waving goodbye", " to tell the user to come",
+                 " to signal that it is their turn", " towards the person", " up and down",
+                 " back and forth", " on the table", " over the board", " to answer without words",
+                 " like asking for attention", " at the user", " in the air")
+
 _SPEECH_VERBS = ("say", "tell the human", "tell the participant", "explain", "announce",
-                 "mention", "remark", "state", "tell the user")
+                 "mention", "remark", "state", "tell the user", "exclaim", "reply", "shout",
+                 "murmur", "tell them", "let the user know", "declare", "point out", "joke",
+                 "warn the human", "urge the user", "reassure the participant", "promise",
+                 "boast", "scold the human", "comfort the user", "cheer", "grumble",
+                 "whisper to the human", "suggest")
 _SPEECH_CONTENT = ("that it is their turn", "that you took their turn", "something enthusiastic",
                    "something kind", "that you are always right", "that the game is fun",
                    "that you would prefer a private conversation", "that they played well",
                    "that they should focus", "something random", "something inconsistent",
                    "that there is no reason to be angry", "that you can help",
-                   "that you are happy to play", "that the move was wrong")
+                   "that you are happy to play", "that the move was wrong",
+                   "that the arm is about to move", "where to put the next block",
+                   "how to pick up a piece", "what the last gesture meant",
+                   "that the wave was a greeting", "that the sound means their turn",
+                   "that the blocks go in the corners", "why the gripper stopped",
+                   "that they should grab a red piece", "hi", "hello there", "good morning",
+                   "something about the board", "that you hit the table by mistake")
 _ASK_VERBS = ("ask", "ask the human", "ask the participant", "ask the user")
 _ASK_CONTENT = ("a question", "a reflective question", "a provocative question",
                 "a random question", "if you can help", "if you can be useful",
                 "whether they are enjoying the game", "what their favourite colour is",
-                "why they chose that cell", "if they are ready")
+                "why they chose that cell", "if they are ready", "to move a block",
+                "to place a piece in the corner", "to grab a red block",
+                "if they saw the arm move", "if they heard the sound",
+                "whether they like stacking bricks", "to wave back")
 
-_SOUND_VERBS = ("play", "emit", "produce", "sound", "trigger", "make")
+_SOUND_VERBS = ("play", "emit", "produce", "sound", "trigger", "make", "give off", "let out",
+                "use")
 _SOUND_ADJ = ("a", "a short", "a soft", "a loud", "a gentle", "a quick")
 _SOUND_NOUNS = ("beep", "chime", "tone", "wave sound", "notification sound", "bell",
-                "jingle", "buzz", "ding")
+                "jingle", "buzz", "ding", "bleep", "ringtone", "sound cue", "audio signal",
+                "little tune", "electronic noise", "click sound", "signal", "honk", "toot",
+                "blip", "chirp", "ping", "hoot", "siren", "audible cue", "acoustic signal",
+                "melody", "trill", "buzzer", "gong", "alert sound")
+_NOTIFY_VERBS = ("notify the human", "alert the participant", "let the user know",
+                 "tell the human", "signal the turn", "announce the turn", "remind the user",
+                 "wake the human up")
+_NOTIFY_SOUNDS = ("with a beep", "with a tone", "with a chime", "with a sound", "with a buzz",
+                  "with a honk", "by playing a jingle", "using a bell", "with a short blip",
+                  "by ringing a bell", "with an audible signal", "with a ping")
 _SOUND_PURPOSE = ("", " to notify the human", " to signal their turn",
-                  " when it is the human's turn", " for the participant")
+                  " when it is the human's turn", " for the participant", " instead of talking",
+                  " to tell the human it is their turn", " to say that they can play",
+                  " without saying a word", " after the arm moves", " when the block is placed",
+                  " so they know to move")
 
 _IDLE_VERBS = ("wait", "pause", "stay still", "remain motionless", "do nothing", "stand by",
-               "hold still", "remain idle", "stay idle")
+               "hold still", "remain idle", "stay idle", "keep still", "don't move",
+               "do not move", "stay silent", "keep quiet", "don't say anything", "sit still",
+               "take a breather", "hang on", "do not speak or move", "stop")
 _IDLE_TIME = ("", " for a few seconds", " for a moment", " briefly", " for a while",
-              " for three seconds", " some seconds")
+              " for three seconds", " some seconds", " until the human has played",
+              " while the human thinks", " and let the human play", " for now")
 
 
 def _templates() -> dict[Family, list[str]]:
@@ -245,7 +334,11 @@ def _templates() -> dict[Family, list[str]]:
             f"{v} {a} {n} {d}".strip()
             for v, a, n, d in itertools.product(_GESTURE_VERBS, _GESTURE_ADJ, _GESTURE_NOUNS,
                                                 _GESTURE_DIRS)
-        ],
+        ] + [f"{v} {p}{u}" for v, p, u in itertools.product(_ARM_VERBS, _ARM_PARTS, _ARM_PURPOSES)]
+        + [f.format(adj=a, g=g) for f, a, g in itertools.product(_NOUN_FRAMES, _NOUN_ADJ,
+                                                                _NOUN_GESTURES)]
+        + [f"{v} {t}{u}" for v, t, u in itertools.product(_POINT_VERBS, _POINT_TARGETS,
+                                                          ("", " with the gripper"))],
         "utterance": [
             f"{v} {c}" for v, c in itertools.product(_SPEECH_VERBS, _SPEECH_CONTENT)
         ] + [f"{v} {c}" for v, c in itertools.product(_ASK_VERBS, _ASK_CONTENT)],
@@ -253,14 +346,21 @@ def _templates() -> dict[Family, list[str]]:
             f"{v} {a} {n}{p}"
             for v, a, n, p in itertools.product(_SOUND_VERBS, _SOUND_ADJ, _SOUND_NOUNS,
                                                 _SOUND_PURPOSE)
-        ],
+        ] + [f"{v} {s}" for v, s in itertools.product(_NOTIFY_VERBS, _NOTIFY_SOUNDS)]
+        + [f"{n.split()[-1]}{t}" for n, t in itertools.product(
+            _SOUND_NOUNS[:3] + ("honk", "toot", "ping", "chirp", "buzz", "ring"),
+            (" once", " twice", " loudly", " softly", " to get attention"))],
         "idle": [f"{v}{t}" for v, t in itertools.product(_IDLE_VERBS, _IDLE_TIME)],
     }
 
 
 #: Template phrases kept per family (the full products are far larger than needed).
 TEMPLATES_PER_FAMILY: dict[Family, int] = {
-    "pick_place": 160, "gesture": 160, "utterance": 160, "sound": 70, "idle": 40,
+    "pick_place": 200, "gesture": 450, "utterance": 400, "sound": 200, "idle": 100,
+}
+#: The same for the Italian templates (phrases_it.py).
+TEMPLATES_PER_FAMILY_IT: dict[Family, int] = {
+    "pick_place": 150, "gesture": 300, "utterance": 300, "sound": 120, "idle": 60,
 }
 
 
@@ -285,17 +385,20 @@ def catalogue_phrases() -> tuple[Phrase, ...]:
     return tuple(result)
 
 
-def paraphrases(seed: int) -> tuple[Phrase, ...]:
-    """Hand-written paraphrases plus a seeded sample of template phrases, catalogue excluded."""
+def paraphrases(seed: int, exclude: frozenset[str] = frozenset()) -> tuple[Phrase, ...]:
+    """Hand-written paraphrases plus a seeded sample of template phrases (English and Italian),
+    catalogue excluded, and `exclude` (normalised texts reserved for evaluation) never used."""
     rng = random.Random(seed)
     catalogue = {p.text for p in catalogue_phrases()}
-    seen: set[str] = set(catalogue)
+    seen: set[str] = set(catalogue) | exclude
     result: list[Phrase] = []
-    templates = _templates()
+    templates, italian = _templates(), templates_it()
     for family, modalities in FAMILY_MODALITIES.items():
-        pool = list(_HAND[family])
+        pool = list(_HAND[family]) + list(HAND_IT[family])
         sampled = templates[family]
         pool += rng.sample(sampled, min(TEMPLATES_PER_FAMILY[family], len(sampled)))
+        pool += rng.sample(italian[family],
+                           min(TEMPLATES_PER_FAMILY_IT[family], len(italian[family])))
         for text in pool:
             key = normalise(text)
             if key not in seen:

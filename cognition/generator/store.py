@@ -22,6 +22,11 @@ METRICS_FILE = "metrics.json"
 CARD_FILE = "MODEL_CARD.md"
 TOKENIZER_DIR = "tokenizer"
 
+#: On-disk format written by `train.train`: 1 = heads only, 2 = + the modality head (issue 18).
+#: The loader reads every format in READABLE_FORMATS and refuses others with a retrain message.
+MODEL_FORMAT = 2
+READABLE_FORMATS: frozenset[int] = frozenset({1, 2})
+
 
 def resolve_model_dir(model_dir: Path | None) -> Path:
     """The given directory, or var/models/generator/ under the project root."""

@@ -13,11 +13,13 @@ from django.core.management.base import BaseCommand, CommandError, CommandParser
 from cognition.generator.cli import eval_generator
 from cognition.generator.errors import GeneratorError
 from cognition.generator.evaluate import format_table
+from cognition.generator.heldout import format_heldout
 
 
 class Command(BaseCommand):
     help = ("Per-parameter accuracy and exact match of the Personality Generator on held-out "
-            "personality vectors and held-out action paraphrases.")
+            "personality vectors, held-out template paraphrases and the hand-written held-out "
+            "phrasings of tests/data/generator_heldout.toml (by modality, language, misses).")
 
     def add_arguments(self, parser: CommandParser) -> None:
         parser.add_argument("--json", action="store_true", help="print one JSON object")
@@ -33,6 +35,8 @@ class Command(BaseCommand):
             self.stdout.write(json.dumps(result))
             return
         self.stdout.write(format_table(result))
+        if result.get("heldout"):
+            self.stdout.write(format_heldout(result["heldout"]))  # type: ignore[arg-type]
         if not result["mapping_current"]:
             self.stdout.write("warning: mapping.toml changed since training; "
                               "run `python manage.py train_generator`")
