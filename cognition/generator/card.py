@@ -48,7 +48,9 @@ trajectory. A parameter that does not apply to the action is null.
 kept (hidden {enc.get("hidden_size")}), fine-tuned with frozen word embeddings. The heads read the
 hidden states of the nine personality tokens (trait, sign, percent: fixed positions) and the mean
 of the action tokens through a shared GELU layer; one softmax head per parameter with a "not
-applicable" class, and a multi-label sigmoid head for the {n_tags} language-style tags.
+applicable" class, and a multi-label sigmoid head for the {n_tags} language-style tags. A modality
+head (model format {manifest.get("format")}) reads the action tokens and decides which
+parameters apply (speech, sound, motion or none); the other heads then fill in the values.
 
 **Labels.** Synthetic, from the mapping file `cognition/generator/mapping.toml`
 (version `{manifest["mapping_version"]}`; each rule cites its source). The model can only be as

@@ -172,7 +172,9 @@ class GeneratorModel(nn.Module):
         heads[STYLE_APPLIES] = nn.Linear(trunk, 2)
         heads[STYLE] = nn.Linear(trunk, len(schema.tags))
         self.heads = nn.ModuleDict(heads)
-        # Reads the action text only: which parameters apply cannot depend on the personality.
+        # Reads the action tokens only, not the personality positions: which parameters apply is
+        # a property of the text. (Those tokens still attend to the personality in the encoder,
+        # so a borderline phrase can flip between personalities; decoding keeps each row whole.)
         self.modality_head = nn.Sequential(
             nn.Dropout(dropout), nn.Linear(2 * hidden, modality_hidden), nn.GELU(),
             nn.Linear(modality_hidden, len(schema.modalities)),
