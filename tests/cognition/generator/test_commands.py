@@ -38,6 +38,11 @@ def test_eval_generator_json(quick_model):
     assert {"heldout_personalities", "heldout_paraphrases"} <= set(result["splits"])
     assert result["splits"] == quick_model[1]["splits"]  # rebuilt from the seed: same rows
     assert result["mapping_current"] is True
+    heldout = result["heldout"]  # the hand-written phrasings, reported apart
+    assert set(heldout["by_language"]) == {"en", "it"} and set(heldout["by_split"]) == {"dev", "final"}
+    assert heldout["n"] == heldout["phrases"] * 12 and len(heldout["misses"]) >= 1  # quick model
+    text = _run("eval_generator", "--model-dir", str(quick_model[0]))
+    assert "hand-written held-out phrasings" in text and "by modality" in text and "miss [" in text
     with pytest.raises(CommandError, match="train_generator"):
         _run("eval_generator", "--model-dir", "/nonexistent/generator")
 
