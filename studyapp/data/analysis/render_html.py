@@ -16,6 +16,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from studyapp.data.analysis import manipulation_text
 from studyapp.data.analysis.columns import heading
 from studyapp.data.analysis.compute import ReportTables
 from studyapp.data.analysis.display import DisplayTable, display_table
@@ -163,4 +164,6 @@ def sections_for(tables: ReportTables, *, paired_note: str, min_theme_count: int
                 f"Codes counted once per answer, per pole and condition; each code cancelled "
                 f"one for one against its opposite (n_net); themes with n_net >= "
                 f"{min_theme_count}.", tables.table6),
+        Section("manipulation_check", manipulation_text.TITLE, manipulation_text.caption(tables.manipulation),
+                tables.manipulation),
     ]

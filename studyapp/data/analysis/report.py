@@ -18,7 +18,10 @@ from studyapp.data.analysis.compute import ReportTables, compute_tables
 from studyapp.data.analysis.csv_cells import neutralise_frame
 from studyapp.data.analysis.figures import PRINT_DPI, boxplot_figure, png_bytes
 from studyapp.data.analysis.latex import table_latex
+from studyapp.data.analysis.manipulation_text import summary_sentence
 from studyapp.data.analysis.methods import methods_paragraph, results_sentences
+from studyapp.data.analysis.path_figure import CAPTION as PATH_CAPTION
+from studyapp.data.analysis.path_figure import PATH_FIGURE_NAME, path_figure
 from studyapp.data.analysis.provenance import data_hash, software_versions
 from studyapp.data.analysis.render_html import Section, render_html, sections_for
 from studyapp.data.analysis.render_pdf import render_pdf
@@ -34,6 +37,7 @@ BOXPLOT_CAPTION = (
     "Speaking; boxes show quartiles, points are sessions hued by the combination with the "
     "other traits."
 )
+FIGURE_CAPTIONS = {"figure_boxplots": BOXPLOT_CAPTION, "figure_paths": PATH_CAPTION}
 
 
 @dataclass(frozen=True)
@@ -109,7 +113,7 @@ def _report_text(data: ReportInput, tables: ReportTables, digest: str,
         methods=methods_paragraph(tables, versions, include_pilot=data.include_pilot,
                                   min_theme_count=data.min_theme_count, design=data.design,
                                   include_dropouts=data.include_dropouts),
-        results=results_sentences(tables) + [PAIRED_TEST_NOTE],
+        results=results_sentences(tables) + [summary_sentence(tables.manipulation), PAIRED_TEST_NOTE],
         sections=sections_for(tables, paired_note=PAIRED_TEST_NOTE,
                               min_theme_count=data.min_theme_count),
         footer={
@@ -133,12 +137,12 @@ def _write_tex(sections: list[Section], out_dir: Path) -> list[Path]:
     return files
 
 
-def _page(text: _ReportText, png: bytes, tables: ReportTables) -> str:
+def _page(text: _ReportText, pngs: dict[str, bytes], tables: ReportTables) -> str:
     """The report page, self-contained (the figure inline as PNG bytes): report.html, and the
     source of report.pdf."""
     return render_html(title=text.title, methods=text.methods, results=text.results,
                        sections=text.sections,
-                       figures={"figure_boxplots": (BOXPLOT_CAPTION, png)},
+                       figures={name: (FIGURE_CAPTIONS[name], png) for name, png in pngs.items()},
                        footer=text.footer, glossary=glossary(tables))
 
 
@@ -162,16 +166,18 @@ def generate_report(
     watch.lap("csv")
 
     report(0.45, "drawing figures")
-    fig = boxplot_figure(tables.sessions, seed=data.seed)
-    png = png_bytes(fig, dpi=PRINT_DPI)
-    (out_dir / BOXPLOT_NAME).write_bytes(png)
-    files.append(out_dir / BOXPLOT_NAME)
+    figs = {"figure_boxplots": boxplot_figure(tables.sessions, seed=data.seed),
+            "figure_paths": path_figure(data.paths, tables.sessions)}
+    pngs = {name: png_bytes(fig, dpi=PRINT_DPI) for name, fig in figs.items()}
+    for name, file in (("figure_boxplots", BOXPLOT_NAME), ("figure_paths", PATH_FIGURE_NAME)):
+        (out_dir / file).write_bytes(pngs[name])
+        files.append(out_dir / file)
     watch.lap("figures")
 
     report(0.6, "writing report.html")
     text = _report_text(data, tables, digest, versions)
     files.extend(_write_tex(text.sections, out_dir))
-    page = _page(text, png, tables)
+    page = _page(text, pngs, tables)
     (out_dir / HTML_NAME).write_text(page, encoding="utf-8")
     files.append(out_dir / HTML_NAME)
     watch.lap("html")
