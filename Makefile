@@ -5,13 +5,14 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.stamp-install
 SYSSTAMP := $(VENV)/.stamp-system
+NPMSTAMP := node_modules/.stamp-npm
 export PYTHONDONTWRITEBYTECODE := 1
 export HF_HUB_OFFLINE := 1
 export TRANSFORMERS_OFFLINE := 1
 
 .PHONY: run test worker lint bench setup system-deps clean
 
-setup: $(STAMP) $(SYSSTAMP)
+setup: $(STAMP) $(SYSSTAMP) $(NPMSTAMP)
 
 # Python dependencies: pinned in pyproject.toml; reinstalled only when it (or this file) changes.
 $(STAMP): pyproject.toml Makefile
@@ -30,7 +31,7 @@ $(STAMP): pyproject.toml Makefile
 
 # System packages (Debian): espeak-ng for the robot's recorded voice, Chromium for browser tests, redis-server
 # (built with TLS) and openssl for the rediss:// scale-out test, PSPP and R (r-base-core) for the tests that
-# open data.sav and run the export's analysis scripts.
+# open data.sav and run the export's analysis scripts, nginx for the HTTPS reverse-proxy test, npm for axe-core.
 $(SYSSTAMP): Makefile
 	@missing=""; command -v espeak-ng >/dev/null || missing="$$missing espeak-ng"; \
 	command -v chromium >/dev/null || missing="$$missing chromium"; \
@@ -39,6 +40,8 @@ $(SYSSTAMP): Makefile
 	command -v openssl >/dev/null || missing="$$missing openssl"; \
 	command -v pspp >/dev/null || missing="$$missing pspp"; \
 	command -v Rscript >/dev/null || missing="$$missing r-base-core"; \
+	command -v nginx >/dev/null || test -x /usr/sbin/nginx || missing="$$missing nginx"; \
+	command -v npm >/dev/null || missing="$$missing npm"; \
 	if [ -n "$$missing" ]; then \
 	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
 	    echo "Installing system packages:$$missing"; \
@@ -46,6 +49,12 @@ $(SYSSTAMP): Makefile
 	  else echo "note: optional system packages missing:$$missing (sudo apt-get install$$missing)"; fi; \
 	fi
 	@touch $(SYSSTAMP)
+
+# Front-end test tools from npm, pinned in package.json/package-lock.json (axe-core for the browser tests'
+# accessibility checks); installed into node_modules/, never fetched by a test.
+$(NPMSTAMP): package.json package-lock.json $(SYSSTAMP)
+	@npm ci --no-audit --no-fund --silent || { echo "npm ci failed: the accessibility tests need node_modules/axe-core"; exit 1; }
+	@touch $(NPMSTAMP)
 
 run: setup
 	@$(PY) manage.py runstack

@@ -21,15 +21,35 @@
   };
 
   // --- rendering ------------------------------------------------------------------------------
+  // The board is an ARIA grid (3 rows of 3 gridcells): one cell is in the Tab order at a time (roving
+  // tabindex), the arrow keys, Home and End move between cells, Enter or Space places the block.
+  // Cells stay focusable when they cannot be chosen (aria-disabled), so a screen reader can read
+  // the board on the robot's turn too; each cell's name says what is on it.
   const cells = [];
   const boardEl = $("#live-board");
-  for (let i = 0; i < 9; i++) {
-    const b = document.createElement("button");
-    b.type = "button"; b.className = "cell"; b.dataset.cell = String(i);
-    b.setAttribute("aria-label", T.cell.replace("{n}", String(i + 1)));
-    b.addEventListener("click", () => move(i));
-    boardEl.appendChild(b); cells.push(b);
+  let focusCell = 4;
+  for (let r = 0; r < 3; r++) {
+    const row = document.createElement("div");
+    row.setAttribute("role", "row"); row.className = "row";
+    for (let c = 0; c < 3; c++) {
+      const i = r * 3 + c;
+      const cell = document.createElement("div");
+      cell.setAttribute("role", "gridcell"); cell.className = "cell"; cell.dataset.cell = String(i);
+      cell.addEventListener("click", () => { focusCell = i; move(i); });
+      row.appendChild(cell); cells.push(cell);
+    }
+    boardEl.appendChild(row);
   }
+  boardEl.addEventListener("keydown", (e) => {
+    const i = cells.indexOf(document.activeElement);
+    if (i < 0) return;
+    const r = Math.floor(i / 3), c = i % 3;
+    const to = { ArrowLeft: r * 3 + Math.max(0, c - 1), ArrowRight: r * 3 + Math.min(2, c + 1),
+      ArrowUp: Math.max(0, r - 1) * 3 + c, ArrowDown: Math.min(2, r + 1) * 3 + c,
+      Home: r * 3, End: r * 3 + 2 }[e.key];
+    if (to !== undefined) { e.preventDefault(); focusCell = to; renderBoard(); cells[to].focus(); }
+    else if (e.key === "Enter" || e.key === " ") { e.preventDefault(); move(i); }
+  });
   function setBoard(text) {
     if (!text) return;
     const flat = text.replace(/\//g, "");
@@ -41,9 +61,13 @@
     const mine = state.turn === "human" && state.status === "running";
     for (let i = 0; i < 9; i++) {
       const c = state.board[i];
-      cells[i].classList.toggle("red", c === "R");
-      cells[i].classList.toggle("blue", c === "B");
-      cells[i].disabled = !mine || c !== ".";
+      const cell = cells[i];
+      cell.classList.toggle("red", c === "R");
+      cell.classList.toggle("blue", c === "B");
+      cell.setAttribute("aria-disabled", String(!mine || c !== "."));
+      cell.tabIndex = i === focusCell ? 0 : -1;
+      const what = c === "R" ? T.cell_red : c === "B" ? T.cell_blue : T.cell_free;
+      cell.setAttribute("aria-label", T.cell.replace("{n}", String(i + 1)) + ": " + what);
     }
     boardEl.classList.toggle("active", mine);
     $("#live-turn").textContent = state.status !== "running" ? "" : (mine ? T.your_turn : T.robot_turn);

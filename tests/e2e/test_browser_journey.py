@@ -143,7 +143,7 @@ def _play_until_questionnaire(page, shots) -> None:
     while "/q/" not in page.url and waited < deadline_ms:
         if start.count() and start.is_visible():
             start.click()
-        cells = page.locator("#live-board button:not([disabled])")
+        cells = page.locator('#live-board [role=gridcell][aria-disabled="false"]')
         if cells.count():
             cells.first.click()
             clicked += 1
