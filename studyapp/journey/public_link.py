@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from django.db import IntegrityError, transaction
+from django.utils.translation import gettext, gettext_noop
 
 from studyapp.audit.services import audit_record
 from studyapp.design.services import participant_enroll
@@ -22,10 +23,10 @@ from studyapp.errors import StudyError
 from studyapp.journey.consent import participant_consent
 from studyapp.models import Panel, Participant, Study
 
-LINK_NOT_ACTIVE = "This study link is not active."
-PANEL_ID_MISSING = ("This link must be opened from {panel}, which adds your participant id to it. "
+LINK_NOT_ACTIVE = gettext_noop("This study link is not active.")
+PANEL_ID_MISSING = gettext_noop("This link must be opened from {panel}, which adds your participant id to it. "
                     "Please go back to {panel} and open the study from there.")
-PANEL_ID_TOO_LONG = "The participant id in this link is too long to be genuine."
+PANEL_ID_TOO_LONG = gettext_noop("The participant id in this link is too long to be genuine.")
 PANEL_ID_MAX = 128
 PROLIFIC_EXTRA = ("STUDY_ID", "SESSION_ID")
 
@@ -66,9 +67,9 @@ def arrival_from_query(*, study: Study, query: Mapping[str, str]) -> Arrival:
         return Arrival()
     panel_id = str(query.get(param, "")).strip()
     if not panel_id:
-        raise StudyError(PANEL_ID_MISSING.format(panel=study.get_panel_display()))
+        raise StudyError(gettext(PANEL_ID_MISSING).format(panel=study.get_panel_display()))
     if len(panel_id) > PANEL_ID_MAX:
-        raise StudyError(PANEL_ID_TOO_LONG)
+        raise StudyError(gettext(PANEL_ID_TOO_LONG))
     extra = {k: str(query[k])[:PANEL_ID_MAX] for k in PROLIFIC_EXTRA if study.panel == Panel.PROLIFIC and k in query}
     return Arrival(panel_id=panel_id, extra=extra)
 

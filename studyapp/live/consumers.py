@@ -6,6 +6,8 @@ from typing import Any
 
 from channels.db import database_sync_to_async
 from channels.generic.websocket import AsyncJsonWebsocketConsumer
+from django.utils import translation
+from django.utils.translation import gettext_noop
 
 from studyapp import roles
 from studyapp.errors import StudyError
@@ -44,9 +46,9 @@ class HealthConsumer(AsyncJsonWebsocketConsumer):
 # --- live sessions -------------------------------------------------------------------------------
 MAX_FRAME_BYTES = 300_000
 MIN_FRAME_INTERVAL_S = 0.15  # the page sends 2 frames/s; anything faster is dropped unread
-ERR_BAD_MESSAGE = "This message is not understood."
+ERR_BAD_MESSAGE = gettext_noop("This message is not understood.")
 ERR_NOT_ALLOWED = "Your experimenter role does not allow this action."
-ERR_NO_SESSION = "There is no game to play on this link right now."
+ERR_NO_SESSION = gettext_noop("There is no game to play on this link right now.")
 
 
 class _LiveBase(AsyncJsonWebsocketConsumer):
@@ -119,8 +121,21 @@ class ParticipantSessionConsumer(_LiveBase):
     def _event_view(self, envelope: dict[str, Any]) -> dict[str, Any] | None:
         return projection.participant_event(envelope)
 
+    language = "en"
+
     def _notice_view(self, notice: dict[str, Any]) -> dict[str, Any] | None:
-        return projection.participant_notice(notice)
+        view = projection.participant_notice(notice)
+        if view is not None and isinstance(view.get("message"), str):
+            view["message"] = self._translated(view["message"])
+        return view
+
+    def _translated(self, message: str) -> str:
+        """A message for the participant in the study's language (websockets pass no locale middleware)."""
+        with translation.override(self.language):
+            return translation.gettext(message)
+
+    async def _error(self, message: str) -> None:
+        await super()._error(self._translated(message))
 
     async def connect(self) -> None:
         """Accept only a known link with a game to play."""
@@ -129,7 +144,7 @@ class ParticipantSessionConsumer(_LiveBase):
         if found is None:
             await self.close(code=4403)
             return
-        self.participant, session = found
+        self.participant, session, self.language = found
         if session is None:
             await self.accept()
             await self._error(ERR_NO_SESSION)
@@ -183,7 +198,7 @@ class ParticipantSessionConsumer(_LiveBase):
             await self.send_json({"type": "ack", "what": "move", "cell": cell})
         else:
             await self.send_json({"type": "notice", "kind": "move_refused", "cell": cell,
-                                  "message": verdict.message})
+                                  "message": self._translated(verdict.message)})
 
     async def _frame(self, content: dict[str, Any]) -> None:
         import base64
@@ -288,11 +303,11 @@ class MonitorOverviewConsumer(AsyncJsonWebsocketConsumer):
 
 
 # --- sync helpers the consumers call (each one service or selector call) ------------------------
-def _participant_and_session(token: str) -> tuple[Any, Any] | None:
+def _participant_and_session(token: str) -> tuple[Any, Any, str] | None:
     participant = participant_by_token(token=token)
     if participant is None:
         return None
-    return participant, live_selectors.participant_live_session(participant=participant)
+    return participant, live_selectors.participant_live_session(participant=participant), participant.study.language
 
 
 def _participant_here(session_id: int, channel: str) -> None:

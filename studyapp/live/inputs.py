@@ -9,6 +9,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from django.utils.translation import gettext_noop
+
 from studyapp.audit.services import actor_label, audit_record
 from studyapp.errors import StudyError
 from studyapp.live import state as live_state
@@ -18,11 +20,11 @@ from studyapp.models import Session
 EMOTIONS = ("neutral", "happy", "sad", "surprise", "disgust", "fear", "anger")
 ATTENTIONS = ("attentive", "distracted")
 
-MOVE_NOT_RUNNING = "The game is not running right now."
-MOVE_PAUSED = "The robot is paused; please wait for the experimenter."
-MOVE_NOT_YOUR_TURN = "Please wait: it is the robot's turn."
-MOVE_BAD_CELL = "Please click one of the nine cells of the board."
-MOVE_CELL_TAKEN = "That cell already holds a block; please choose a free one."
+MOVE_NOT_RUNNING = gettext_noop("The game is not running right now.")
+MOVE_PAUSED = gettext_noop("The robot is paused; please wait for the experimenter.")
+MOVE_NOT_YOUR_TURN = gettext_noop("Please wait: it is the robot's turn.")
+MOVE_BAD_CELL = gettext_noop("Please click one of the nine cells of the board.")
+MOVE_CELL_TAKEN = gettext_noop("That cell already holds a block; please choose a free one.")
 BAD_WIZARD_STATE = "Unknown emotion or attention for the wizard override."
 WEBCAM_OFF = "This study does not use the webcam."
 

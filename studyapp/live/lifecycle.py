@@ -17,6 +17,7 @@ from typing import Any
 from django.db import transaction
 from django.db.models import Q
 from django.utils import timezone
+from django.utils.translation import gettext_noop
 from kombu import exceptions as kombu_exceptions
 
 from cognition.seeds import derived_seed
@@ -40,8 +41,9 @@ PAUSED_BY_TIMEOUT = "timeout"
 PAUSED_BY_EXPERIMENTER = "experimenter"
 
 #: The participant pressed Start while the broker was down: the session is scheduled again.
-LAUNCH_QUEUE_DOWN = ("The game cannot start right now: the robot's server is not reachable. Please wait a minute "
-                     "and press Start again, or come back later with the same link. Nothing you did is lost.")
+LAUNCH_QUEUE_DOWN = gettext_noop(
+    "The game cannot start right now: the robot's server is not reachable. Please wait a minute "
+    "and press Start again, or come back later with the same link. Nothing you did is lost.")
 #: An experimenter's restart or resume could not be handed to a worker: the session stays interrupted.
 RELAUNCH_QUEUE_DOWN = ("Session {session} could not be handed to a worker because the task queue is not reachable "
                        "({error}); it stays interrupted. Try again once the broker runs.")

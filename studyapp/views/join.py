@@ -59,6 +59,12 @@ def _ending(request: HttpRequest, study: Study, kind: EndingKind, status: int = 
     return render(request, "studyapp/participant/ending.html", {"study": study, "ending": ending}, status=status)
 
 
+def _inactive(request: HttpRequest) -> HttpResponse:
+    """An unknown, disabled or rotated code: nothing is written (in the browser's language, en or it)."""
+    return render(request, "studyapp/participant/unknown_link.html",
+                  {"message": translation.gettext(LINK_NOT_ACTIVE)}, status=404)
+
+
 def _full(study: Study) -> bool:
     return study.status != Study.Status.OPEN
 
@@ -68,7 +74,7 @@ def join(request: HttpRequest, code: str) -> HttpResponse:
     """Arrival (GET: welcome + consent) and consent (POST: the slot is taken here, or not at all)."""
     study = study_by_join_code(code=code)
     if study is None:
-        return render(request, "studyapp/participant/unknown_link.html", {"message": LINK_NOT_ACTIVE}, status=404)
+        return _inactive(request)
     translation.activate(study.language)
     request.LANGUAGE_CODE = study.language
     returning = _returning(request, study)
@@ -115,6 +121,6 @@ def join_ending(request: HttpRequest, code: str, kind: str) -> HttpResponse:
     """An ending reached before consent (e.g. the device check screened the person out)."""
     study = study_by_join_code(code=code)
     if study is None or kind not in (EndingKind.SCREENED_OUT, EndingKind.DECLINED):
-        return render(request, "studyapp/participant/unknown_link.html", {"message": LINK_NOT_ACTIVE}, status=404)
+        return _inactive(request)
     translation.activate(study.language)
     return _ending(request, study, EndingKind(kind))

@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 from django.http import Http404, HttpRequest, HttpResponse
+from django.utils import translation
+from django.utils.translation import gettext_noop
 from django.views.decorators.http import require_GET
 
 from cognition.parameters import BehaviourParameters
 from studyapp.journey.selectors import participant_by_token
 from studyapp.live import selectors as live_selectors
 
-WAV_UNAVAILABLE = "The recorded voice is not available on this server; the text is shown instead."
+WAV_UNAVAILABLE = gettext_noop("The recorded voice is not available on this server; the text is shown instead.")
 
 
 @require_GET
@@ -29,7 +31,9 @@ def speech_wav(request: HttpRequest, token: str, seq: int) -> HttpResponse:
         wav = synthesize_wav(payload["text"], BehaviourParameters(volume=level),
                              language=participant.study.language)  # type: ignore[arg-type]
     except SpeechSynthesisError:
-        return HttpResponse(WAV_UNAVAILABLE, status=503, content_type="text/plain; charset=utf-8")
+        with translation.override(participant.study.language):
+            message = translation.gettext(WAV_UNAVAILABLE)
+        return HttpResponse(message, status=503, content_type="text/plain; charset=utf-8")
     response = HttpResponse(wav, content_type="audio/wav")
     response["Cache-Control"] = "private, max-age=3600"
     return response

@@ -16,7 +16,7 @@ from django.http import HttpRequest, HttpResponse, HttpResponseRedirect, JsonRes
 from django.shortcuts import redirect, render
 from django.urls import reverse
 from django.utils import translation
-from django.utils.translation import gettext_lazy
+from django.utils.translation import gettext_lazy, gettext_noop
 from django.views.decorators.http import require_GET, require_http_methods, require_POST
 
 from questionnaires import errors as q_errors
@@ -37,7 +37,7 @@ from studyapp.journey.selectors import participant_by_token
 from studyapp.journey.withdrawal import participant_withdraw
 from studyapp.models import Participant
 
-UNKNOWN_LINK = "This link is not valid. Please check it, or contact the researcher who sent it."
+UNKNOWN_LINK = gettext_noop("This link is not valid. Please check it, or contact the researcher who sent it.")
 BAD_REQUEST_BODY = gettext_lazy("The request could not be read, so nothing was saved.")
 SESSION_POLL_MS = 3000
 
@@ -51,7 +51,8 @@ def participant_view(view: ParticipantView) -> Callable[..., HttpResponse]:
     def wrapped(request: HttpRequest, token: str, *args: Any, **kwargs: Any) -> HttpResponse:
         participant = participant_by_token(token=token)
         if participant is None:
-            return render(request, "studyapp/participant/unknown_link.html", {"message": UNKNOWN_LINK}, status=404)
+            message = translation.gettext(UNKNOWN_LINK)
+            return render(request, "studyapp/participant/unknown_link.html", {"message": message}, status=404)
         translation.activate(participant.study.language)
         request.LANGUAGE_CODE = participant.study.language
         if participant.consent_at is not None:
