@@ -183,3 +183,29 @@ def test_an_event_the_replay_already_sent_is_not_sent_twice():
     for seq in (2, 3, 4, 4, 5):
         asyncio.run(consumer.session_event({"event": {"type": "event", "seq": seq, "kind": "turn", "payload": {}}}))
     assert [m["seq"] for m in sent] == [4, 5]
+
+
+@pytest.fixture
+def italian(participant):
+    from studyapp.models import Study
+
+    Study.objects.filter(pk=participant.study_id).update(language="it")
+    return participant
+
+
+async def test_an_italian_participant_reads_refusals_in_italian(redis, italian, sent):
+    """Websockets pass no locale middleware: the consumer translates into the study's language."""
+    from django.utils import translation
+
+    comm = WebsocketCommunicator(app(), f"/ws/p/{italian.token}/session/")
+    connected, _ = await comm.connect()
+    assert connected
+    assert (await comm.receive_json_from())["type"] == "hello"
+    await comm.send_json_to({"type": "move", "cell": 4})
+    refused = (await comm.receive_json_from())["message"]
+    await comm.send_json_to({"type": "what"})
+    error = (await comm.receive_json_from())["message"]
+    await comm.disconnect()
+    with translation.override("it"):
+        assert refused == translation.gettext(live_inputs.MOVE_NOT_RUNNING) != live_inputs.MOVE_NOT_RUNNING
+        assert error == translation.gettext(consumers.ERR_BAD_MESSAGE) != consumers.ERR_BAD_MESSAGE
