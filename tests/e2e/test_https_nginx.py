@@ -226,7 +226,7 @@ def _questionnaire(j: Journey) -> None:
         page.wait_for_selector("#q-submit")
         j.step("questionnaire" if first else "questionnaire-open-question")
         first = False
-        items = page.locator("fieldset.q-item")
+        items = page.locator("fieldset.q-item:has(input[type=radio])")
         for i in range(items.count()):
             item_id = items.nth(i).get_attribute("data-item")
             page.check(f"fieldset[data-item='{item_id}'] input[value='{5 if 'attention' in item_id else 4}']")
@@ -255,8 +255,12 @@ def test_a_prolific_participant_over_https_from_link_to_completion(online, study
     j.page.wait_for_url(panel.url + "*", timeout=STEP_MS)
     j.shots(j.page, "https-panel-complete")
 
-    assert [parse_qs(urlsplit(p).query).get("cc") for p in panel.seen] == [[CODE]]
-    outside = [u for u in j.requests if not u.startswith(proxy.base_url + "/") and not u.startswith("data:")]
+    completions = [p for p in panel.seen if urlsplit(p).path == urlsplit(panel.url).path]
+    assert [parse_qs(urlsplit(p).query).get("cc") for p in completions] == [[CODE]], panel.seen
+    assert set(panel.seen) - set(completions) <= {"/favicon.ico"}  # the browser's own, nothing else
+    # blob: URLs the viewer makes carry their page's origin (blob:https://…): local, but checked too
+    outside = [u for u in j.requests if not u.removeprefix("blob:").startswith(proxy.base_url + "/")
+               and not u.startswith("data:")]
     assert outside == [f"{panel.url}?cc={CODE}"], outside  # https only, but for the panel's own page
     wss = f"wss://127.0.0.1:{proxy.https_port}/"
     assert any("/ws/p/" in u for u in j.sockets) and all(u.startswith(wss) for u in j.sockets), j.sockets

@@ -10,6 +10,9 @@ import re
 
 import pytest
 
+from tests.e2e.axe import AxeLog
+from tests.e2e.conftest import ARTIFACTS
+
 pytestmark = pytest.mark.integration
 
 STEP_MS = 60_000
@@ -68,7 +71,10 @@ def test_a_small_window_fails_the_check_and_offers_the_screen_out_ending(live_st
     assert page.locator('[data-check="webcam"]').get_attribute("data-state") == "declined"
     page.wait_for_selector('[data-device-check][data-outcome="failed"]')
     assert page.locator("[data-consent] button[value=agree]").is_disabled()
+    axe = AxeLog(ARTIFACTS / "axe-join-failed-check.json")
+    axe.check(page, "device-check-failed")  # the reasons shown, a small window
     shots(page, "join-device-check-failed")
     page.click("[data-screen-out] a")
     page.wait_for_selector('[data-ending="screened_out"]')
+    axe.check(page, "screened-out")
     shots(page, "join-screened-out")
