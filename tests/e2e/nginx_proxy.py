@@ -119,8 +119,9 @@ def nginx(prefix: Path, *, https_port: int, http_port: int, upstream_port: int) 
     conf = write_config(prefix, https_port=https_port, http_port=http_port, upstream_port=upstream_port)
     check = subprocess.run([NGINX, "-t", "-p", str(prefix), "-c", str(conf)], capture_output=True, text=True)
     assert check.returncode == 0, f"nginx rejects the documented configuration:\n{check.stderr}"
-    proc = subprocess.Popen([NGINX, "-p", str(prefix), "-c", str(conf), "-g", "daemon off;"],
-                            stdout=subprocess.DEVNULL, stderr=open(prefix / "logs" / "stderr.log", "wb"))
+    with open(prefix / "logs" / "stderr.log", "wb") as stderr:
+        proc = subprocess.Popen([NGINX, "-p", str(prefix), "-c", str(conf), "-g", "daemon off;"],
+                                stdout=subprocess.DEVNULL, stderr=stderr)
     proxy = Proxy(prefix=prefix, https_port=https_port, http_port=http_port)
     try:
         deadline = time.monotonic() + 20
