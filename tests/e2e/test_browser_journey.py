@@ -6,6 +6,7 @@ from __future__ import annotations
 import re
 
 import pytest
+from playwright.sync_api import TimeoutError as PlaywrightTimeoutError
 
 pytestmark = pytest.mark.integration
 
@@ -142,7 +143,10 @@ def _play_until_questionnaire(page, shots) -> None:
     clicked = 0
     while "/q/" not in page.url and waited < deadline_ms:
         if start.count() and start.is_visible():
-            start.click()
+            try:  # the page may hide it meanwhile (the game's status arrived): then there is nothing to click
+                start.click(timeout=2000)
+            except PlaywrightTimeoutError:
+                pass
         cells = page.locator('#live-board [role=gridcell][aria-disabled="false"]')
         if cells.count():
             cells.first.click()
