@@ -5,13 +5,14 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.stamp-install
 SYSSTAMP := $(VENV)/.stamp-system
+NPMSTAMP := node_modules/.stamp-npm
 export PYTHONDONTWRITEBYTECODE := 1
 export HF_HUB_OFFLINE := 1
 export TRANSFORMERS_OFFLINE := 1
 
 .PHONY: run test worker lint bench setup system-deps clean
 
-setup: $(STAMP) $(SYSSTAMP)
+setup: $(STAMP) $(SYSSTAMP) $(NPMSTAMP)
 
 # Python dependencies: pinned in pyproject.toml; reinstalled only when it (or this file) changes.
 $(STAMP): pyproject.toml Makefile
@@ -31,7 +32,8 @@ $(STAMP): pyproject.toml Makefile
 # System packages (Debian): espeak-ng for the robot's recorded voice, Chromium for browser tests, redis-server
 # (built with TLS) and openssl for the rediss:// scale-out test, PSPP and R (r-base-core) for the tests that
 # open data.sav and run the export's analysis scripts; Pango for WeasyPrint (report.pdf), pdflatex with booktabs
-# (texlive-latex-base + texlive-latex-recommended) and poppler-utils for the tests of the report's PDF and .tex tables.
+# (texlive-latex-base + texlive-latex-recommended) and poppler-utils for the tests of the report's PDF and .tex tables;
+# nginx for the HTTPS reverse-proxy test, npm for axe-core.
 $(SYSSTAMP): Makefile
 	@missing=""; command -v espeak-ng >/dev/null || missing="$$missing espeak-ng"; \
 	command -v chromium >/dev/null || missing="$$missing chromium"; \
@@ -44,6 +46,8 @@ $(SYSSTAMP): Makefile
 	command -v pdflatex >/dev/null && kpsewhich booktabs.sty >/dev/null || missing="$$missing texlive-latex-base texlive-latex-recommended"; \
 	command -v pdftotext >/dev/null || missing="$$missing poppler-utils"; \
 	test -f /usr/share/fonts/truetype/dejavu/DejaVuSerif.ttf || missing="$$missing fonts-dejavu-core"; \
+	command -v nginx >/dev/null || test -x /usr/sbin/nginx || missing="$$missing nginx"; \
+	command -v npm >/dev/null || missing="$$missing npm"; \
 	if [ -n "$$missing" ]; then \
 	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
 	    echo "Installing system packages:$$missing"; \
@@ -51,6 +55,12 @@ $(SYSSTAMP): Makefile
 	  else echo "note: optional system packages missing:$$missing (sudo apt-get install$$missing)"; fi; \
 	fi
 	@touch $(SYSSTAMP)
+
+# Front-end test tools from npm, pinned in package.json/package-lock.json (axe-core for the browser tests'
+# accessibility checks); installed into node_modules/, never fetched by a test.
+$(NPMSTAMP): package.json package-lock.json $(SYSSTAMP)
+	@npm ci --no-audit --no-fund --silent || { echo "npm ci failed: the accessibility tests need node_modules/axe-core"; exit 1; }
+	@touch $(NPMSTAMP)
 
 run: setup
 	@$(PY) manage.py runstack
