@@ -28,6 +28,8 @@ SESSION_RE = re.compile(r'data-session="(\d+)"')
 INSTRUMENT_RE = re.compile(r'data-instrument="([^"]+)"')
 TEXT_ITEM_RE = re.compile(r'<textarea id="t-([^"]+)"')
 CSRF_RE = re.compile(r'name="csrfmiddlewaretoken" value="([^"]+)"')
+#: the trivial view (as the join bench's): ``/`` is a redirect that reads nothing, Django's own floor
+TRIVIAL_URL = "/"
 
 
 def consented_participants(study: Any, n: int, *, pilot: bool = False) -> list[Any]:
@@ -92,6 +94,7 @@ class LoadResult:
 
     page_ms: list[float] = field(default_factory=list)
     answer_ms: list[float] = field(default_factory=list)
+    trivial_ms: list[float] = field(default_factory=list)
     errors: list[str] = field(default_factory=list)
     finished: int = 0
 
@@ -107,7 +110,8 @@ class LoadResult:
             "page_p95_ms": round(self.p95(self.page_ms), 1),
             "page_median_ms": round(statistics.median(self.page_ms), 1) if self.page_ms else 0.0,
             "answer_p95_ms": round(self.p95(self.answer_ms), 1),
-            "requests": float(len(self.page_ms) + len(self.answer_ms)),
+            "trivial_p95_ms": round(self.p95(self.trivial_ms), 1),
+            "requests": float(len(self.page_ms) + len(self.answer_ms) + len(self.trivial_ms)),
             "errors": float(len(self.errors)),
             "finished": float(self.finished),
         }
@@ -154,27 +158,50 @@ async def answer_pages(client: httpx.AsyncClient, token: str, resp: httpx.Respon
     result.finished += 1
 
 
+async def ping_meanwhile(client: httpx.AsyncClient, result: LoadResult, rng: random.Random,
+                         think_s: tuple[float, float], done: asyncio.Event) -> None:
+    """The trivial view, asked by the same participant about once per item while they answer, so
+    its latency is measured under exactly the load the pages see."""
+    while not done.is_set():
+        await asyncio.sleep(rng.uniform(*think_s))
+        if done.is_set():
+            return
+        resp = await _timed(result, result.trivial_ms, client.get(TRIVIAL_URL, follow_redirects=False))
+        if resp.status_code != 302:
+            result.errors.append(f"ping: {resp.status_code}")
+
+
 async def participant_flow(base_url: str, token: str, rng: random.Random, result: LoadResult,
-                           think_s: tuple[float, float] = (0.5, 2.0)) -> None:
-    """Open the link, autosave each answer, submit each questionnaire, until the session's pages end."""
+                           think_s: tuple[float, float] = (0.5, 2.0), *, ping: bool = False) -> None:
+    """Open the link, autosave each answer, submit each questionnaire, until the session's pages end;
+    with ``ping`` the trivial view is asked meanwhile (its own random stream: the flow is unchanged)."""
 
     def choose(instrument: str, item: str, page: str) -> Any:
         if item.endswith("_attention"):
             return 5
         return "Fine, a robot." if item in TEXT_ITEM_RE.findall(page) else rng.randint(1, 5)
 
+    ping_rng = random.Random(token)  # not drawn from rng: the participant's flow stays as without ping
     await asyncio.sleep(rng.uniform(0, 5.0))  # participants open their links over a few seconds
     async with httpx.AsyncClient(base_url=base_url, follow_redirects=True, timeout=60) as client:
-        resp = await _timed(result, result.page_ms, client.get(f"/p/{token}/"))
-        await answer_pages(client, token, resp, result, choose, rng, think_s)
+        done = asyncio.Event()
+        pinger = asyncio.create_task(ping_meanwhile(client, result, ping_rng, think_s, done)) if ping else None
+        try:
+            resp = await _timed(result, result.page_ms, client.get(f"/p/{token}/"))
+            await answer_pages(client, token, resp, result, choose, rng, think_s)
+        finally:
+            done.set()
+            if pinger is not None:
+                await pinger
 
 
 async def run_users(base_url: str, tokens: list[str], *, seed: int = 0,
-                    think_s: tuple[float, float] = (0.5, 2.0)) -> LoadResult:
-    """All participants at once, each reading an item for ``think_s`` seconds before answering."""
+                    think_s: tuple[float, float] = (0.5, 2.0), ping: bool = False) -> LoadResult:
+    """All participants at once, each reading an item for ``think_s`` seconds before answering
+    (and asking the trivial view meanwhile with ``ping``)."""
     result = LoadResult()
     rng = random.Random(seed)
-    await asyncio.gather(*(participant_flow(base_url, t, random.Random(rng.random()), result, think_s)
+    await asyncio.gather(*(participant_flow(base_url, t, random.Random(rng.random()), result, think_s, ping=ping)
                            for t in tokens))
     return result
 

@@ -1,7 +1,9 @@
-"""``bench`` part ``pages``: p95 page latency with 50 participants answering at once.
+"""``bench`` part ``pages``: p95 page latency with 50 and with 200 participants answering at once.
 
-A private stack (bundled Redis, daphne, SQLite file) in a temporary directory, so the researcher's
-own database is never touched.
+Each participant also asks the trivial view (``/``: a Django redirect that reads nothing) while answering, so
+``page_p95_ratio_50_users`` compares the questionnaire page with the server's own floor measured in
+the same run under the same load. A private stack (bundled Redis, daphne, SQLite file) in a
+temporary directory, so the researcher's own database is never touched.
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from pathlib import Path
 from studyapp.infra.config import BASE_DIR, var_dir_env
 
 USERS = 50
+MANY_USERS = 200
 
 
 def _free_port() -> int:
@@ -60,13 +63,26 @@ def private_stack(*prepare: str) -> Iterator[tuple[str, object, Callable[..., ob
                 stack.stop()
 
 
-def run_bench(quick: bool = False) -> dict[str, float]:
-    """Start the stack, prepare participants, let them all answer, report the latencies."""
+def measure(users: int) -> dict[str, float]:
+    """``users`` participants at once on a fresh private stack: the p95s (ms) and the errors."""
     from studyapp.bench.load import run_users
 
-    users = 10 if quick else USERS
     with private_stack("studyapp.bench.load", "prepare", str(users)) as (base, tokens, _):
-        result = asyncio.run(run_users(base, tokens))
-    summary = result.summary()
-    return {"page_p95_ms_50_users": summary["page_p95_ms"], "autosave_p95_ms_50_users": summary["answer_p95_ms"],
-            "page_errors": summary["errors"]}
+        return asyncio.run(run_users(base, tokens, ping=True)).summary()
+
+
+def figures(summary: dict[str, float], label: str) -> dict[str, float]:
+    """One run's keys: p95s (ms), and the page and autosave p95 over the trivial view's."""
+    floor = max(summary["trivial_p95_ms"], 1e-3)
+    return {f"page_p95_ms_{label}_users": summary["page_p95_ms"],
+            f"autosave_p95_ms_{label}_users": summary["answer_p95_ms"],
+            f"trivial_p95_ms_{label}_users": summary["trivial_p95_ms"],
+            f"page_p95_ratio_{label}_users": round(summary["page_p95_ms"] / floor, 2),
+            f"autosave_p95_ratio_{label}_users": round(summary["answer_p95_ms"] / floor, 2),
+            f"page_errors_{label}_users": summary["errors"]}
+
+
+def run_bench(quick: bool = False) -> dict[str, float]:
+    """50 participants, then 200 (10 and 20 when quick; the keys keep their names)."""
+    few, many = (10, 20) if quick else (USERS, MANY_USERS)
+    return {**figures(measure(few), "50"), **figures(measure(many), "200")}

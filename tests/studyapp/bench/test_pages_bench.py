@@ -1,0 +1,24 @@
+"""The pages bench part: its figures, and a small real run (daphne, SQLite, Redis) with the trivial view."""
+
+from __future__ import annotations
+
+from studyapp.bench.pages import figures, run_bench
+from studyapp.management.commands.bench import PARTS
+
+
+def test_pages_part_is_registered():
+    assert PARTS["pages"] == "studyapp.bench.pages"
+
+
+def test_ratios_divide_by_the_trivial_view_of_the_same_run():
+    out = figures({"page_p95_ms": 90.0, "answer_p95_ms": 30.0, "trivial_p95_ms": 30.0, "errors": 0.0}, "50")
+    assert out["page_p95_ratio_50_users"] == 3.0 and out["autosave_p95_ratio_50_users"] == 1.0
+    assert out["trivial_p95_ms_50_users"] == 30.0 and out["page_errors_50_users"] == 0.0
+
+
+def test_quick_run_measures_pages_autosaves_and_the_trivial_view_under_one_load():
+    result = run_bench(quick=True)
+    for label in ("50", "200"):
+        assert result[f"page_errors_{label}_users"] == 0
+        assert result[f"page_p95_ms_{label}_users"] > 0 and result[f"autosave_p95_ms_{label}_users"] > 0
+        assert result[f"trivial_p95_ms_{label}_users"] > 0 and result[f"page_p95_ratio_{label}_users"] > 0
