@@ -84,12 +84,21 @@ def _check_owner(participant: Model, session: Model) -> None:
         raise QuestionnaireError(errors.WRONG_SESSION)
 
 
-@transaction.atomic
 def response_open(*, participant: Model, session: Model, instrument: str) -> Response:
-    """The response the participant is shown, created once: seed, shuffled order and wording stored."""
+    """The response the participant is shown, created once: seed, shuffled order and wording stored.
+
+    Reopening (every page load after the first) only reads: no transaction, so no write lock."""
     _check_owner(participant, session)
     inst = _instrument_for(session, instrument)
     existing = selectors.response_get(session=session, instrument=instrument)
+    if existing is not None:
+        return existing
+    return _response_create(session=session, instrument=instrument, inst=inst)
+
+
+@transaction.atomic
+def _response_create(*, session: Model, instrument: str, inst: Instrument) -> Response:
+    existing = selectors.response_get(session=session, instrument=instrument)  # again, under the write lock
     if existing is not None:
         return existing
     if not host().questionnaire_open(session):

@@ -1,0 +1,62 @@
+"""What a participant's page costs the database once the participant is in the questionnaire: how
+many queries, and how many times it takes SQLite's single write lock (each taking queues behind
+every other participant's writes, so that count is what the pages' p95 under load follows)."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from django.db import connection
+from django.test import Client
+from django.test.utils import CaptureQueriesContext
+
+from studyapp.bench.load import INSTRUMENT_RE, ITEM_RE, SESSION_RE, prepare
+
+PAGE_QUERIES, AUTOSAVE_QUERIES = 11, 10
+
+
+def write_lock_takings(sql: list[str]) -> int:
+    """BEGIN IMMEDIATE, plus each write statement run outside a transaction (autocommit)."""
+    takings, in_transaction = 0, False
+    for statement in (s.lstrip().upper() for s in sql):
+        if statement.startswith("BEGIN"):
+            takings, in_transaction = takings + 1, True
+        elif statement.startswith(("COMMIT", "ROLLBACK")) and not statement.startswith("ROLLBACK TO"):
+            in_transaction = False
+        elif not in_transaction and statement.startswith(("INSERT", "UPDATE", "DELETE", "REPLACE")):
+            takings += 1
+    return takings
+
+
+def test_counting_write_lock_takings():
+    assert write_lock_takings(["SELECT 1", "UPDATE p SET x=1", "BEGIN IMMEDIATE", "INSERT INTO a VALUES (1)",
+                               "UPDATE b SET y=2", "COMMIT", "INSERT INTO v VALUES (2)"]) == 3
+
+
+def _measure(client: Client, fn) -> tuple[int, int, int]:
+    with CaptureQueriesContext(connection) as ctx:
+        status = fn().status_code
+    sql = [q["sql"] for q in ctx.captured_queries]
+    return status, len(sql), write_lock_takings(sql)
+
+
+@pytest.mark.django_db(transaction=True)
+def test_a_reopened_questionnaire_page_and_an_autosave_take_the_write_lock_once():
+    token = prepare(1)[0]
+    client = Client()
+    first = client.get(f"/p/{token}/", follow=True)
+    url = first.redirect_chain[-1][0]
+    html = first.content.decode()
+    body = json.dumps({"session": int(SESSION_RE.search(html).group(1)),
+                       "instrument": INSTRUMENT_RE.search(html).group(1),
+                       "answers": [{"item": ITEM_RE.findall(html)[0], "value": 3, "ms": 800}]})
+
+    status, queries, takings = _measure(client, lambda: client.get(url))
+    assert status == 200 and takings == 1, "only the page view is written; the response is only read"
+    assert queries <= PAGE_QUERIES, f"{queries} queries for the questionnaire page"
+    status, queries, takings = _measure(client, lambda: client.post(
+        f"/p/{token}/answer/", data=body, content_type="application/json"))
+    assert status == 200 and takings == 1, "one transaction; being seen a moment ago writes nothing"
+    assert queries <= AUTOSAVE_QUERIES, f"{queries} queries for an autosave"
+    assert _measure(client, lambda: client.get("/"))[1:] == (0, 0)  # the bench's trivial view
