@@ -59,3 +59,16 @@ def worker_plan(env: Mapping[str, str] | None = None, cores: int | None = None) 
     live = _positive(env, "PERSONALAB_LIVE_SLOTS", min(cores * per_core, LIVE_SLOTS_CAP))
     jobs = _positive(env, "PERSONALAB_JOB_WORKERS", max(1, cores // 2))
     return WorkerPlan(live=live, jobs=jobs, maintenance=1)
+
+
+#: daphne processes at most: past the cores they only add memory and contention for the write lock
+WEB_PROCESSES_CAP = 8
+
+
+def web_processes(env: Mapping[str, str] | None = None, cores: int | None = None) -> int:
+    """How many daphne processes ``make run`` starts (``WEB_CONCURRENCY`` overrides): one per core,
+    because a process runs Python on one core at a time (its requests do run side by side, each in
+    its own thread, but share that core); at least two, so one slow process never holds every page."""
+    env = os.environ if env is None else env
+    cores = max(1, cores if cores is not None else (os.cpu_count() or 1))
+    return _positive(env, "WEB_CONCURRENCY", max(2, min(cores, WEB_PROCESSES_CAP)))

@@ -17,7 +17,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from studyapp.infra.capacity import WorkerPlan
+from studyapp.infra.capacity import WorkerPlan, web_processes
 from studyapp.infra.config import BASE_DIR, redis_endpoint, var_dir
 from studyapp.infra.private_files import PRIVATE_UMASK, make_private, open_private
 from studyapp.infra.routing import MAINTENANCE, QUEUES
@@ -130,12 +130,14 @@ class Stack:
     def start_daphne(
         self, *, host: str = "127.0.0.1", port: int = 8000, workers: int | None = None, timeout: float = 60.0
     ) -> None:
-        """The ASGI server (HTTP + websockets): ``workers`` daphne processes sharing one socket.
+        """The ASGI server (HTTP + websockets): ``workers`` daphne processes sharing one socket
+        (default ``capacity.web_processes``: one per core, at least two).
 
-        Django runs sync views in a single thread per ASGI process, so one daphne serialises every
-        page; several processes on one listening socket serve participants in parallel.
+        Django runs each request's sync view in a thread of its own, but a process's Python runs on
+        one core at a time; processes on one listening socket use every core. Websockets may land on
+        any of them: the Channels layer (Redis) joins them.
         """
-        workers = workers or int(self.env.get("WEB_CONCURRENCY", "2"))
+        workers = workers or web_processes(self.env)
         listener = socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET, socket.SOCK_STREAM)
         listener.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         listener.bind((host, port))

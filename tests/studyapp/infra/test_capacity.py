@@ -24,3 +24,13 @@ def test_bad_sizes_are_refused_in_words(raw: str):
     with pytest.raises(ValueError) as err:
         worker_plan({"PERSONALAB_LIVE_SLOTS": raw}, cores=2)
     assert str(err.value) == BAD_NUMBER.format(name="PERSONALAB_LIVE_SLOTS", value=raw)
+
+
+def test_web_processes_one_per_core_at_least_two_overridable_in_words():
+    from studyapp.infra.capacity import WEB_PROCESSES_CAP, web_processes
+
+    assert web_processes({}, cores=1) == 2 and web_processes({}, cores=4) == 4
+    assert web_processes({}, cores=64) == WEB_PROCESSES_CAP
+    assert web_processes({"WEB_CONCURRENCY": "3"}, cores=2) == 3
+    with pytest.raises(ValueError, match="WEB_CONCURRENCY must be a whole number"):
+        web_processes({"WEB_CONCURRENCY": "many"})
