@@ -196,15 +196,19 @@ def answers_save(
     existing = selectors.answers_by_item(response=response)
     saved = []
     for item, value, ms in parsed:
-        spent = ms if ms is not None else _server_ms(response, now)
         value_field = {"text": value, "value": None} if item.kind == "text" else {"value": value, "text": ""}
         answer = existing.get(item.id)
+        unchanged = answer is not None and (answer.value, answer.text) == (value_field["value"], value_field["text"])
+        if unchanged:  # a submit re-sends what was autosaved: nothing to write, no timing to read
+            saved.append(answer)
+            continue
+        spent = ms if ms is not None else _server_ms(response, now)
         if answer is None:
             answer = Answer.objects.create(
                 response=response, item_id=item.id, position=response.order.index(item.id) + 1,
                 answered_at=now, ms_on_item=spent, **value_field,
             )
-        elif (answer.value, answer.text) != (value_field["value"], value_field["text"]):
+        else:
             answer.value, answer.text = value_field["value"], value_field["text"]
             answer.answered_at = now
             answer.ms_on_item = min(answer.ms_on_item + spent, MAX_ITEM_MS)

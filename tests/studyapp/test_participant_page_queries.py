@@ -13,7 +13,7 @@ from django.test.utils import CaptureQueriesContext
 
 from studyapp.bench.load import INSTRUMENT_RE, ITEM_RE, SESSION_RE, prepare
 
-PAGE_QUERIES, AUTOSAVE_QUERIES = 11, 10
+PAGE_QUERIES, AUTOSAVE_QUERIES, SUBMIT_QUERIES = 9, 10, 34
 
 
 def write_lock_takings(sql: list[str]) -> int:
@@ -48,15 +48,23 @@ def test_a_reopened_questionnaire_page_and_an_autosave_take_the_write_lock_once(
     first = client.get(f"/p/{token}/", follow=True)
     url = first.redirect_chain[-1][0]
     html = first.content.decode()
-    body = json.dumps({"session": int(SESSION_RE.search(html).group(1)),
-                       "instrument": INSTRUMENT_RE.search(html).group(1),
-                       "answers": [{"item": ITEM_RE.findall(html)[0], "value": 3, "ms": 800}]})
+    items = ITEM_RE.findall(html)
+    values = {item: 5 if item.endswith("_attention") else 3 for item in items}
+    def body(chosen: list[str]) -> str:
+        return json.dumps({"session": int(SESSION_RE.search(html).group(1)),
+                           "instrument": INSTRUMENT_RE.search(html).group(1),
+                           "answers": [{"item": item, "value": values[item], "ms": 800} for item in chosen]})
 
     status, queries, takings = _measure(client, lambda: client.get(url))
     assert status == 200 and takings == 1, "only the page view is written; the response is only read"
     assert queries <= PAGE_QUERIES, f"{queries} queries for the questionnaire page"
     status, queries, takings = _measure(client, lambda: client.post(
-        f"/p/{token}/answer/", data=body, content_type="application/json"))
+        f"/p/{token}/answer/", data=body(items[:1]), content_type="application/json"))
     assert status == 200 and takings == 1, "one transaction; being seen a moment ago writes nothing"
     assert queries <= AUTOSAVE_QUERIES, f"{queries} queries for an autosave"
     assert _measure(client, lambda: client.get("/"))[1:] == (0, 0)  # the bench's trivial view
+    assert client.post(f"/p/{token}/answer/", data=body(items[1:]), content_type="application/json").status_code == 200
+    form = {"action": "submit", **{f"item_{item}": str(v) for item, v in values.items()}}
+    status, queries, takings = _measure(client, lambda: client.post(url, data=form))
+    assert status == 302 and takings <= 2, "the drafts' transaction, then the submit's"
+    assert queries <= SUBMIT_QUERIES, f"{queries} queries to submit answers already autosaved"
