@@ -1,9 +1,10 @@
 """``bench`` part ``pages``: p95 page latency with 50 and with 200 participants answering at once.
 
-Each participant also asks the trivial view (``/``: a Django redirect that reads nothing) while answering, so
-``page_p95_ratio_50_users`` compares the questionnaire page with the server's own floor measured in
-the same run under the same load. A private stack (bundled Redis, daphne, SQLite file) in a
-temporary directory, so the researcher's own database is never touched.
+Each participant also asks the trivial view (``/``: a Django redirect that reads nothing) while
+answering, so ``page_p95_ratio_50_users`` compares the questionnaire page with the server's own
+floor measured in the same run under the same load; ``write_lock`` measures the database's share.
+A private stack (bundled Redis, daphne, SQLite file) in a temporary directory, so the researcher's
+own database is never touched.
 """
 
 from __future__ import annotations
@@ -84,5 +85,8 @@ def figures(summary: dict[str, float], label: str) -> dict[str, float]:
 
 def run_bench(quick: bool = False) -> dict[str, float]:
     """50 participants, then 200 (10 and 20 when quick; the keys keep their names)."""
+    from studyapp.bench import write_lock
+
     few, many = (10, 20) if quick else (USERS, MANY_USERS)
-    return {**figures(measure(few), "50"), **figures(measure(many), "200")}
+    return {**figures(measure(few), "50"), **figures(measure(many), "200"),
+            **write_lock.measure(txns=5 if quick else 20)}

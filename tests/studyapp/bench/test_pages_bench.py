@@ -22,3 +22,4 @@ def test_quick_run_measures_pages_autosaves_and_the_trivial_view_under_one_load(
         assert result[f"page_errors_{label}_users"] == 0
         assert result[f"page_p95_ms_{label}_users"] > 0 and result[f"autosave_p95_ms_{label}_users"] > 0
         assert result[f"trivial_p95_ms_{label}_users"] > 0 and result[f"page_p95_ratio_{label}_users"] > 0
+    assert result["write_p95_ms_turnstile"] > 0 and result["write_p95_ms_busy_handler"] > 0
