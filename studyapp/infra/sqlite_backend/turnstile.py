@@ -57,6 +57,11 @@ class Turnstile:
             os.close(self.fd)
             self.fd = None
 
+    def __del__(self) -> None:
+        """A connection dropped without being closed must not keep every other writer waiting."""
+        if self.fd is not None and self.pid == os.getpid():
+            os.close(self.fd)  # closing the descriptor releases its lock
+
     def _forget_if_forked(self) -> None:
         """A forked child (a Celery pool process) shares the parent's lock: it must never unlock it,
         only drop its copy of the descriptor (the lock lasts while the parent's stays open)."""

@@ -44,6 +44,17 @@ def test_a_second_writer_waits_for_the_first_and_then_goes(tmp_path: Path):
     first.close()
 
 
+def test_a_turn_dropped_without_close_is_given_back(tmp_path: Path):
+    import gc
+
+    lost = Turnstile(str(tmp_path / "db"))
+    lost.enter()
+    del lost
+    gc.collect()
+    thread, entered = _in_thread(Turnstile(str(tmp_path / "db")).enter)
+    assert entered.wait(10)
+
+
 @pytest.fixture
 def probe_db(tmp_path: Path, django_db_blocker) -> Iterator[Callable[[], DatabaseWrapper]]:
     """A connection factory on a SQLite file with the project's settings (IMMEDIATE transactions)."""
