@@ -41,6 +41,17 @@ GAME_TIMEOUT_S = 400.0
 #: every live slot of both workers (admission would otherwise queue the soak behind one worker)
 STACK_ENV = {"PERSONALAB_LIVE_CAPACITY": str(len(LIVE_WORKERS) * WORKER_CONCURRENCY)}
 
+#: the soak's study, before anyone enrolls: room for every participant, a short abandonment time
+STUDY = """
+from studyapp.design import services
+from studyapp.models import Study
+study = services.study_create(name={slug!r}, slug={slug!r}, seed=3, status=Study.Status.OPEN,
+                              sessions_per_participant=1, participants_per_condition={n})
+Study.objects.filter(pk=study.pk).update(human_turn_reminder_s=2, human_turn_timeout_s=600,
+                                         abandon_after_s={abandon})
+out = study.pk
+"""
+
 RESUME = """
 from django.contrib.auth.models import Group, User
 from studyapp.live import lifecycle
@@ -148,9 +159,6 @@ async def _participant(soak: Soak, gate: asyncio.Semaphore, index: int) -> None:
     async with gate:
         rng = random.Random(soak.rng.random())
         who = await asyncio.to_thread(enroll, soak.live, SLUG)
-        if index == 0:
-            await asyncio.to_thread(soak.live.py, f"from studyapp.models import Study\nStudy.objects.filter("
-                                    f"slug={SLUG!r}).update(abandon_after_s={ABANDON_S})\nout = True")
         fate = FATES[index % len(FATES)] if index < len(FATES) else rng.choice(FATES)
         soak.counts["started"] += 1
         soak.counts[f"fate_{fate}"] += 1
@@ -160,14 +168,12 @@ async def _participant(soak: Soak, gate: asyncio.Semaphore, index: int) -> None:
 
 async def _soak(soak: Soak) -> None:
     gate = asyncio.Semaphore(AT_ONCE)
-    first = asyncio.create_task(_participant(soak, asyncio.Semaphore(1), 0))  # the study exists after it
-    await asyncio.sleep(0)
-    await asyncio.to_thread(wait_for, lambda: soak.counts["started"] >= 1, 120, 0.5)
-    await asyncio.gather(first, *(_participant(soak, gate, i) for i in range(1, SOAK_N)))
+    await asyncio.gather(*(_participant(soak, gate, i) for i in range(SOAK_N)))
 
 
 def test_soak_leaves_nothing_running_and_stores_every_answer_once(faulty):
     faulty.stack.start_worker(name=LIVE_WORKERS[1], concurrency=WORKER_CONCURRENCY, queues=("live",))
+    faulty.py(STUDY.format(slug=SLUG, n=SOAK_N, abandon=ABANDON_S))
     soak = Soak(faulty, random.Random(SEED))
     asyncio.run(_soak(soak))
     final = faulty.py(FINAL.format(slug=SLUG))
