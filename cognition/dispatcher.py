@@ -278,6 +278,8 @@ class Dispatcher:
         from cognition.prospection import PlanningState
 
         assert self.comfort is not None
+        user = self.semantic.user
+        shares = {pole: self.episodic.reward_share(pole, user) for pole in self.personality.poles()}
         return PlanningState(
             comfort=self.comfort,
             cells_left=self.semantic.cells_left,
@@ -286,6 +288,8 @@ class Dispatcher:
             verbal=self.verbal,
             wrong_pending=self.semantic.wrong_pending,
             human_notified=self.notified,
+            # What this memory learned about motivating each pole in the perceived state.
+            motivation_share=tuple(sorted(shares.items())),
         )
 
     def _replan(self, reason: str) -> None:

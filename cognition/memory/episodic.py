@@ -164,6 +164,21 @@ class EpisodicMemory:
             raise EpisodicMemoryError(ERR_POLE.format(pole=pole))
         return motivational_actions(pole, verbal_condition=self.verbal)
 
+    def reward_share(self, pole: str, user: UserState | str) -> float:
+        """What motivating `pole` in this state is expected to be worth, as a share in [0, 1].
+
+        The expected reward of `choose` (each action weighted by its own reward, as the choice
+        is) over the largest reward a cell can hold (w1 <= 1 plus w2_max). Prospection turns it
+        into the comfort a planned motivation is expected to restore, so what this memory
+        learned changes what the robot plans. 0 when the pole has no action in the condition.
+        """
+        actions = self.options(pole)
+        weights = [max(self.min_reward, self.reward(user, a.id)) for a in actions]
+        if not weights:
+            return 0.0
+        expected = sum(w * w for w in weights) / sum(weights)
+        return round(min(1.0, expected / (1.0 + self.w2_max)), 4)
+
     def choose(self, pole: str, user: UserState, rng: random.Random) -> Action:
         """Weighted random choice among the pole's actions, weights = rewards in this state."""
         actions = self.options(pole)

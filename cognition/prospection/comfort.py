@@ -115,8 +115,12 @@ class ComfortModel:
     decay_per_s: |comfort| lost per second of a standard action, times |w| (steeper slope for
         a stronger trait, paper Eq. 1 and §3.4).
     offset: the complementary actions' push, times |w|.
-    reward: what one motivational action restores (net of its own duration).
+    reward: what one motivational action restores (net of its own duration) when the user
+        reacts as Episodic Memory expects. The plan metric charges each motivation the part of
+        it the memory does not expect: (1 - reward share) x reward (see model.py).
     max_replacements: the authors' `replace` counter bound (< 2).
+    tier_step: resolution (comfort units) of the plan metric, the comfort deficit at the end
+        of the game below each pole's comfortable level (threshold + initial_margin).
     """
 
     threshold: float = 5.0
@@ -125,6 +129,7 @@ class ComfortModel:
     offset: float = 1.0
     reward: float = 5.0
     max_replacements: int = 2
+    tier_step: float = 0.5
     durations: Mapping[str, float] = field(default_factory=lambda: NOMINAL_DURATION_S)
 
     def duration(self, key: str) -> float:
@@ -140,6 +145,15 @@ class ComfortModel:
             values[trait_of(pole)] = pole_sign(pole) * (self.threshold + self.initial_margin)
         return Comfort(c=values["C"], e=values["E"], a=values["A"])
 
+    @property
+    def comfortable(self) -> float:
+        """The |comfort| a session starts at: no deficit is counted at or above it."""
+        return self.threshold + self.initial_margin
+
+    def tiers(self) -> int:
+        """How many metric steps lie between the threshold and the comfortable level."""
+        return max(1, round(self.initial_margin / self.tier_step))
+
     def delta(
         self, personality: Personality, action_id: str, duration_s: float,
     ) -> dict[str, float]:
@@ -147,7 +161,7 @@ class ComfortModel:
 
         Standard decay pulls every expressed pole towards zero at |w| * decay_per_s; a
         complementary action adds its offset along its affinity; a motivational action
-        (`motivate_<POLE>` or a Table 1 id via `pole`) adds the reward to its own trait.
+        (`motivate_<POLE>`) adds the reward to its own trait.
         """
         out: dict[str, float] = {}
         motivated = _motivated_pole(action_id)

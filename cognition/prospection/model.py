@@ -12,16 +12,18 @@ the human it did. Every robot and human step keeps each expressed pole beyond th
 afterwards (the paper's subgoal, as a precondition); motivational actions can go anywhere but
 only when a pole is within `motivation_window` of the threshold ("predicted to fall below").
 
-Personality shapes the choice twice: through comfort (offsets and |w|-steep decay make some
-paths infeasible without motivation) and through cost: each operator costs
-base * exp(-KAPPA * alignment), where alignment sums the action's affinity times the robot's
-weights, so a disagreeable robot finds replacing cheap, an agreeable one very expensive.
+The plan metric is stated in comfort (paper §3.4: "a sequence of actions that maximizes
+comfortability"): minimise the comfort deficit, i.e. how far each expressed pole ends the game
+below its comfortable level (threshold + initial margin, in `tier_step` steps: the `settle_*`
+bookkeeping actions that close every plan), plus, for each motivational action, the comfort
+Episodic Memory expects it *not* to restore (full reward - expected reward). Ordinary steps
+cost nothing by themselves: what they do to comfort (decay, offsets) shows in the final
+deficit. So personality shapes the plan only through comfort, and a motivation is planned
+when what the memory expects it to restore outweighs that shortfall and the decay it costs.
 """
 
 from __future__ import annotations
 
-import math
-import random
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from types import MappingProxyType
@@ -35,34 +37,23 @@ from cognition.prospection.bounds import (
     under_bound,
     window_bound,
 )
-from cognition.prospection.comfort import AFFINITY, ComfortModel, pole_sign
+from cognition.prospection.comfort import ComfortModel, pole_sign
 
 #: Slack added to the motivation window (comfort units).
 WINDOW_MARGIN = 0.1
 
-#: Preference strength: an action fully aligned with a |w|=1 pole costs a third, opposed 3x.
-KAPPA: float = math.log(3.0)
-
-#: Base costs before personality: wrong + correction (1.5 + 1) and replacing (4) lose to the
-#: plain path (1, and notify + human turn = 2.5) unless a pole makes them cheaper.
-BASE_COST: Mapping[str, float] = MappingProxyType({
-    "pick_place_precise": 1.0,
-    "pick_place_wrong": 1.5,
-    "correct_block": 1.0,
-    "replace_human": 4.0,
-    "tell_human_turn": 1.0,
-    "notify_turn_sound": 1.0,
-    "advise_robot_took_turn": 1.0,
-    "human_turn": 1.5,
-    "motivate": 1.5,
-})
+#: The reward share assumed for a pole no memory speaks for (an untrained memory's order).
+PRIOR_SHARE = 0.5
 
 #: Predicates of the turn structure (see module docstring).
 ROBOT_TURN = "robot_turn"
 NOTIFIED = "human_notified"
 WRONG_PENDING = "wrong_pending"
 JUST_REPLACED = "just_replaced"
-PREDICATES: tuple[str, ...] = (ROBOT_TURN, NOTIFIED, WRONG_PENDING, JUST_REPLACED)
+GAME_OVER = "game_over"     # the board is done: only settle_* actions remain
+SETTLED: Mapping[str, str] = MappingProxyType({t: f"settled_{t.lower()}" for t in "CEA"})
+PREDICATES: tuple[str, ...] = (ROBOT_TURN, NOTIFIED, WRONG_PENDING, JUST_REPLACED, GAME_OVER,
+                               *SETTLED.values())
 
 
 @dataclass(frozen=True)
@@ -89,6 +80,7 @@ class Operator:
     replaces: bool = False
     correction: bool = False
     optional: bool = False      # no task effect: only worth doing for the comfort it brings
+    needs_done: bool = False    # settle_*: the board is complete and nothing is left to fix
     guards: tuple[Guard, ...] = ()   # comfort preconditions, fixed on the full table
 
 
@@ -103,25 +95,25 @@ class DomainSpec:
     #: True: a motivation never pushes another pole under the threshold (unless it already
     #: is). Prospection falls back to False only for the rare state where that has no plan.
     strict: bool = True
+    #: pole -> Episodic Memory's reward share in [0, 1] for motivating it in the perceived
+    #: state (`EpisodicMemory.reward_share`); a pole not listed gets PRIOR_SHARE.
+    shares: tuple[tuple[str, float], ...] = ()
+
+    def share(self, pole: str) -> float:
+        """The memory's reward share for motivating `pole`, clipped to [0, 1]."""
+        return min(max(dict(self.shares).get(pole, PRIOR_SHARE), 0.0), 1.0)
 
 
-def alignment(personality: Personality, action_id: str) -> float:
-    """Sum of affinity x weight over expressed traits: >0 the action suits the robot."""
-    affinity = AFFINITY.get(action_id, {})
-    expressed = {trait_of(p) for p in personality.poles()}
-    return sum(v * personality.weight(t) for t, v in affinity.items() if t in expressed)
+def operator_cost(spec: DomainSpec, name: str) -> float:
+    """Comfort a step is charged beyond what it does to the comfort fluents.
 
-
-def operator_cost(
-    personality: Personality, action_id: str, *, jitter: float = 0.0,
-    rng: random.Random | None = None,
-) -> float:
-    """Personality-dependent cost; `jitter` (log-normal sigma) varies it per plan if rng given."""
-    key = "motivate" if action_id.startswith("motivate_") else action_id
-    cost = BASE_COST[key] * math.exp(-KAPPA * alignment(personality, action_id))
-    if rng is not None and jitter > 0.0:
-        cost *= math.exp(rng.gauss(0.0, jitter))
-    return round(cost, 3)
+    A motivation: the comfort Episodic Memory does not expect it to restore, (1 - share) x
+    reward. Every other step: nothing (its comfort effect shows in the final deficit).
+    """
+    if name.startswith("motivate_"):
+        pole = name.removeprefix("motivate_").upper()
+        return round((1.0 - spec.share(pole)) * spec.model.reward, 3)
+    return 0.0
 
 
 def motivation_window(spec: DomainSpec, pole: str, operators: tuple[Operator, ...]) -> float:
@@ -163,7 +155,7 @@ def _substitutes(spec: DomainSpec, a: Operator, b: Operator) -> bool:
 
 def _needed_steps(spec: DomainSpec, operators: tuple[Operator, ...]) -> tuple[Operator, ...]:
     """Non-motivational steps without a substitute (ties keep the first one)."""
-    steps = [op for op in operators if op.kind != "motivational"]
+    steps = [op for op in operators if op.kind not in ("motivational", "settle")]
 
     def replaceable(i: int, b: Operator) -> bool:
         return any(
@@ -185,9 +177,16 @@ def misplaces(personality: Personality) -> bool:
     return "LC" in personality.poles()
 
 
-def build_operators(
-    spec: DomainSpec, *, jitter: float = 0.0, rng: random.Random | None = None,
-) -> tuple[Operator, ...]:
+def replaces(personality: Personality) -> bool:
+    """Whether replace_human is in the domain: only for a disagreeable (LA) robot.
+
+    Replacing the human is LA's complementary action (paper §3.4); for any other robot it
+    would only be a way to skip the human's turn, which no participant should see.
+    """
+    return "LA" in personality.poles()
+
+
+def build_operators(spec: DomainSpec) -> tuple[Operator, ...]:
     """All operators for a personality and condition (Not-Speaking: no verbal operator)."""
     p, m = spec.personality, spec.model
 
@@ -196,10 +195,11 @@ def build_operators(
         action = CATALOGUE.get(name)   # a catalogue step reports the catalogue's kind and pole
         if action is not None:
             kind, pole = action.kind, action.pole
+        requires = {GAME_OVER: False, **kw.pop("requires")}  # type: ignore[dict-item]
         return Operator(
             name=name, action_id=action_id, kind=kind, pole=pole, duration_s=duration,
             comfort_delta=MappingProxyType(m.delta(p, name, duration)),
-            cost=operator_cost(p, name, jitter=jitter, rng=rng),
+            cost=operator_cost(spec, name), requires=requires,
             **kw,  # type: ignore[arg-type]
         )
 
@@ -225,16 +225,17 @@ def build_operators(
            requires={ROBOT_TURN: False, NOTIFIED: False, WRONG_PENDING: False},
            sets={NOTIFIED: True, JUST_REPLACED: False},
            needs_cell=True),
-        op("replace_human", "replace_human", "complementary", "LA",
-           requires={ROBOT_TURN: False, NOTIFIED: False, WRONG_PENDING: False},
-           sets={ROBOT_TURN: True, JUST_REPLACED: True}, cells_delta=-1,
-           needs_cell=True,
-           replaces=True),
         op("human_turn", "human_turn", "human", None,
            requires={ROBOT_TURN: False, NOTIFIED: True},
            sets={ROBOT_TURN: True, NOTIFIED: False},
            cells_delta=-1, needs_cell=True),
     ]
+    if replaces(p):
+        ops.append(
+            op("replace_human", "replace_human", "complementary", "LA",
+               requires={ROBOT_TURN: False, NOTIFIED: False, WRONG_PENDING: False},
+               sets={ROBOT_TURN: True, JUST_REPLACED: True}, cells_delta=-1,
+               needs_cell=True, replaces=True))
     if spec.verbal:
         ops += [
             op("tell_human_turn", "tell_human_turn", "complementary", "HE",
@@ -248,7 +249,33 @@ def build_operators(
             name = f"motivate_{pole.lower()}"
             ops.append(op(name, f"motivate_{pole}", "motivational", pole, requires={},
                           sets={}, guard="window"))
-    return _guarded(spec, tuple(ops))
+    return _guarded(spec, tuple(ops)) + settle_operators(spec)
+
+
+def settle_operators(spec: DomainSpec) -> tuple[Operator, ...]:
+    """The metric as actions: once the board is done, each pole settles at the highest tier
+    its comfort reaches, paying the deficit below the comfortable level (constant costs, so
+    both engines optimise it exactly; a final-state metric is not supported by kairos)."""
+    m = spec.model
+    out = [finish_operator()] if spec.personality.poles() else []
+    for pole in spec.personality.poles():
+        trait = trait_of(pole)
+        for k in range(m.tiers() + 1):
+            level = m.threshold + k * m.tier_step
+            out.append(Operator(
+                name=f"settle_{pole.lower()}_{k}", action_id="settle", kind="settle", pole=pole,
+                duration_s=0.0, requires={GAME_OVER: True, SETTLED[trait]: False},
+                sets={SETTLED[trait]: True}, comfort_delta=MappingProxyType({}),
+                cost=round(max(m.comfortable - level, 0.0), 3), guard="tier",
+                needs_done=True, guards=(threshold_bound(pole, level),)))
+    return tuple(out)
+
+
+def finish_operator() -> Operator:
+    """`finish`: closes the game once the board is done (then only settling is possible)."""
+    return Operator(name="finish", action_id="settle", kind="settle", pole=None, duration_s=0.0,
+                    requires={GAME_OVER: False}, sets={GAME_OVER: True},
+                    comfort_delta=MappingProxyType({}), cost=0.0, guard="tier", needs_done=True)
 
 
 def _guarded(spec: DomainSpec, ops: tuple[Operator, ...]) -> tuple[Operator, ...]:
@@ -266,7 +293,8 @@ def _guarded(spec: DomainSpec, ops: tuple[Operator, ...]) -> tuple[Operator, ...
             assert op.pole is not None
             others = [q for q in spec.personality.poles() if q != op.pole and spec.strict]
             guards: tuple[Guard, ...] = (
-                window_bound(op.pole, th, motivation_window(spec, op.pole, ops)),
+                window_bound(op.pole, th, max(motivation_window(spec, op.pole, ops),
+                                               spec.model.initial_margin)),
                 *(AnyOf((threshold_bound(q, th, op.comfort_delta.get(trait_of(q), 0.0)),
                          under_bound(q, th)))
                   for q in others),
@@ -305,6 +333,8 @@ def prune(spec: DomainSpec, operators: tuple[Operator, ...]) -> tuple[Operator, 
     gain = {op.name: _gains(spec, op) for op in kept}
 
     def dominated(index: int, b: Operator) -> bool:
+        if b.kind == "settle":
+            return False   # the tiers differ in their bounds, not in their effects
         for j, a in enumerate(kept):
             if j == index or sig[a.name] != sig[b.name]:
                 continue

@@ -16,7 +16,14 @@ from types import MappingProxyType
 from cognition.personality import Personality, trait_of
 from cognition.prospection.bounds import DIGITS, NumericBound, fluent, num, threshold_bound
 from cognition.prospection.comfort import Comfort
-from cognition.prospection.model import PREDICATES, ROBOT_TURN, DomainSpec, Operator, misplaces
+from cognition.prospection.model import (
+    PREDICATES,
+    ROBOT_TURN,
+    SETTLED,
+    DomainSpec,
+    Operator,
+    misplaces,
+)
 
 TOTAL_COST = "total-cost"
 
@@ -59,6 +66,8 @@ def domain_template(spec: DomainSpec, operators: tuple[Operator, ...]) -> Domain
         f"; PersonaLab Prospection domain for {p.as_text()} ({p.label}),"
         f" {'Speaking' if spec.verbal else 'Not-Speaking'} condition.",
         f"; Threshold {num(spec.model.threshold)}: every expressed pole keeps |comfort| >= it.",
+        f"; Metric: comfort deficit below {num(spec.model.comfortable)} at the end (settle_*"
+        f" tiers of {num(spec.model.tier_step)}) + each motivation's expected shortfall.",
         *([] if spec.strict else
           ["; Relaxed: a motivation may push another pole under the threshold (the strict"
            " domain has no plan from this state)."]),
@@ -85,6 +94,8 @@ def _render_operator(spec: DomainSpec, op: Operator, operators: tuple[Operator, 
     pre: list[str] = [f"({q})" if v else f"(not ({q}))" for q, v in op.requires.items()]
     if op.needs_cell:
         pre.append("(>= (cells_left) 1)")
+    if op.needs_done:
+        pre += ["(<= (cells_left) 0)", "(not (wrong_pending))"]
     if op.replaces:
         pre.append(f"(<= (replacements) {spec.model.max_replacements - 1})")
     pre += [b.pddl() for b in op.guards]
@@ -150,6 +161,7 @@ def render_problem(spec: DomainSpec, state: ProblemState, name: str = "replan") 
         f"(= ({TOTAL_COST}) 0)",
     ]
     goal = ["(<= (cells_left) 0)", "(not (wrong_pending))"] + [b.pddl() for b in goal_bounds(spec)]
+    goal += [f"({SETTLED[trait_of(pole)]})" for pole in p.poles()]
     turn = "robot" if state.robot_turn else (
         "human (notified)" if state.human_notified else "human (not yet notified)")
     return "\n".join([
@@ -157,7 +169,8 @@ def render_problem(spec: DomainSpec, state: ProblemState, name: str = "replan") 
         f" {state.replacements_done} replacements done"
         f"{', a misplaced block to fix' if state.wrong_pending else ''}.",
         "; Goal: board complete, nothing to fix, every expressed pole beyond the threshold;"
-        " minimise the personality-weighted cost.",
+        " minimise the comfort deficit (each pole's settle_* tier below its comfortable level,"
+        " plus what each motivation is expected not to restore).",
         f"(define (problem {name}) (:domain {domain_name(spec)})",
         "  (:init " + " ".join(init) + ")",
         "  (:goal (and " + " ".join(goal) + "))",

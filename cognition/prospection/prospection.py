@@ -20,16 +20,10 @@ from cognition.personality import POLES, Personality, trait_of
 from cognition.prospection import dominance
 from cognition.prospection.comfort import Comfort, ComfortModel, pole_sign
 from cognition.prospection.engines import PlannerEngine, get_engine
-from cognition.prospection.model import (
-    DomainSpec,
-    Operator,
-    build_operators,
-    operator_cost,
-    prune,
-)
+from cognition.prospection.model import DomainSpec, Operator, build_operators, prune
 from cognition.prospection.pddl import DomainTemplate, ProblemState, domain_template, render_problem
 from cognition.prospection.replan import REPLAN_TOLERANCE, needs_replan
-from cognition.prospection.simulate import PlanValidationError, applicable, simulate, validate
+from cognition.prospection.simulate import PlanValidationError, applicable, validate
 
 if TYPE_CHECKING:
     from cognition.perception.user_state import UserState
@@ -38,9 +32,8 @@ BOARD_CELLS = 9
 #: Step ids that are not catalogue actions: the human's turn, a correction, motivate_<POLE>.
 PLAN_ONLY_IDS: frozenset[str] = frozenset(
     {"human_turn", "correct_block"} | {f"motivate_{pole}" for pole in POLES})
-#: Log-normal spread of operator costs per plan when an rng is given: the same personality
-#: does not always pick the same complementary action, yet keeps its preference.
-DEFAULT_JITTER = 0.25
+#: Reward shares are rounded to this so a game reuses few domains (and parsed domains).
+SHARE_STEP = 0.05
 
 ERR_STATE = "invalid planning state: {reason}"
 ERR_NO_PLAN = "planner {engine} proved no plan keeps comfort and completes the board from {state}"
@@ -82,8 +75,11 @@ class Plan:
     solve_ms: float
     pddl_domain: str
     pddl_problem: str
-    cost: float = 0.0
+    cost: float = 0.0        # the plan metric: comfort deficit (see model.py)
     relaxed: bool = False    # solved in the relaxed domain (see Prospection.plan)
+    #: The metric's bookkeeping (finish, settle_<pole>_<tier>) that closes the plan: not
+    #: steps to execute, but part of the PDDL plan (`ipc`), so validators accept it.
+    closing: tuple[str, ...] = ()
 
     @property
     def first(self) -> PlanStep | None:
@@ -108,7 +104,8 @@ class Plan:
 
     def ipc(self) -> str:
         """The plan in IPC format (one ground action per line), as planners print it."""
-        return "".join(f"({s.pddl_action})\n" for s in self.steps)
+        names = (*(s.pddl_action for s in self.steps), *self.closing)
+        return "".join(f"({name})\n" for name in names)
 
 
 @dataclass(frozen=True)
@@ -116,6 +113,8 @@ class PlanningState:
     """What Prospection needs from Semantic Memory to plan from now.
 
     `human_notified`: the human was already told it is their turn (replanning mid-turn).
+    `motivation_share`: pole -> Episodic Memory's reward share for motivating it in the
+    perceived state (`EpisodicMemory.reward_share`); empty: the prior (model.PRIOR_SHARE).
     """
 
     comfort: Comfort
@@ -125,6 +124,7 @@ class PlanningState:
     verbal: bool
     wrong_pending: bool
     human_notified: bool = False
+    motivation_share: tuple[tuple[str, float], ...] = ()
 
     def problem_state(self) -> ProblemState:
         return ProblemState(
@@ -146,50 +146,44 @@ class Prospection:
         threshold: float | None = None,
         rng: random.Random | None = None,
         model: ComfortModel | None = None,
-        jitter: float = DEFAULT_JITTER,
     ) -> None:
         self.personality = personality
         self.verbal = verbal
         self.engine = get_engine(engine)
         base = model or ComfortModel()
         self.model = base if threshold is None else dataclasses.replace(base, threshold=threshold)
-        self.rng = rng
-        self.jitter = jitter
+        self.rng = rng   # kept for callers; planning itself is deterministic
         self._last_user: tuple[str, str] | None = None
-        self._tables: dict[tuple[bool, bool], tuple[tuple[Operator, ...], DomainTemplate]] = {}
+        self._tables: dict[tuple[object, ...], tuple[tuple[Operator, ...], DomainTemplate]] = {}
 
     # -- the planning model -------------------------------------------------------------------
-    def spec(self, verbal: bool | None = None, *, strict: bool = True) -> DomainSpec:
+    def spec(self, verbal: bool | None = None, *, strict: bool = True,
+             shares: tuple[tuple[str, float], ...] = ()) -> DomainSpec:
         return DomainSpec(self.personality, self.verbal if verbal is None else verbal,
-                          self.model, strict=strict)
+                          self.model, strict=strict, shares=_rounded(shares))
 
-    def operators(self, verbal: bool | None = None, *, jittered: bool = False,
-                  strict: bool = True) -> tuple[Operator, ...]:
-        """The operator table; `jittered` draws this plan's costs from the rng."""
-        ops = self._table(self.verbal if verbal is None else verbal, strict)[0]
-        if not jittered or self.rng is None or self.jitter <= 0.0:
-            return ops
-        return tuple(
-            dataclasses.replace(op, cost=operator_cost(self.personality, op.name,
-                                                       jitter=self.jitter, rng=self.rng))
-            for op in ops
-        )
+    def operators(self, verbal: bool | None = None, *, strict: bool = True,
+                  shares: tuple[tuple[str, float], ...] = ()) -> tuple[Operator, ...]:
+        """The full operator table (motivations charged by `shares`; default the prior)."""
+        return self._table(self.verbal if verbal is None else verbal, strict, shares)[0]
 
     def _table(self, verbal: bool, strict: bool = True,
+               shares: tuple[tuple[str, float], ...] = (),
                ) -> tuple[tuple[Operator, ...], DomainTemplate]:
-        """Operators with mean costs and the domain template, built once per variant."""
-        cached = self._tables.get((verbal, strict))
+        """Operators and the domain template, built once per variant and reward shares."""
+        key = (verbal, strict, _rounded(shares))
+        cached = self._tables.get(key)
         if cached is None:
-            spec = self.spec(verbal, strict=strict)
+            spec = self.spec(verbal, strict=strict, shares=shares)
             ops = build_operators(spec)
             cached = (ops, domain_template(spec, ops))
-            self._tables[(verbal, strict)] = cached
+            self._tables[key] = cached
         return cached
 
     def domain(self, verbal: bool | None = None) -> str:
-        """The full PDDL domain with the personality's mean costs (what a researcher reads).
+        """The full PDDL domain with the prior reward shares (what a researcher reads).
 
-        `plan()` solves this domain with freshly drawn costs and dominated operators pruned;
+        `plan()` solves it with the state's reward shares and dominated operators pruned;
         `Plan.pddl_domain` holds exactly what was solved.
         """
         return self._table(self.verbal if verbal is None else verbal)[1].render(
@@ -217,10 +211,11 @@ class Prospection:
         _check_state(state, self.model.max_replacements)
         problem_state = state.problem_state()
         start = time.perf_counter()
+        shares = state.motivation_share
         for strict in (True, False):
-            spec = self.spec(state.verbal, strict=strict)
-            operators = prune(spec, self.operators(state.verbal, jittered=True, strict=strict))
-            domain = self._table(state.verbal, strict)[1].render(operators)
+            spec = self.spec(state.verbal, strict=strict, shares=shares)
+            operators = prune(spec, self.operators(state.verbal, strict=strict, shares=shares))
+            domain = self._table(state.verbal, strict, shares)[1].render(operators)
             problem = render_problem(spec, problem_state)
             if strict and not _done(spec, problem_state) and not applicable(
                     spec, operators, problem_state):
@@ -239,11 +234,12 @@ class Prospection:
         steps = tuple(
             PlanStep(action_id=op.action_id, kind=op.kind, pole=op.pole, expected_comfort=c,
                      correction=op.correction, duration_s=op.duration_s, pddl_action=op.name)
-            for op, c in zip(sim.operators, sim.comforts, strict=True)
+            for op, c in zip(sim.operators, sim.comforts, strict=True) if op.kind != "settle"
         )
         return Plan(steps=steps, engine=self.engine.name, solve_ms=solve_ms,
                     pddl_domain=domain, pddl_problem=problem, cost=sim.cost,
-                    relaxed=not strict)
+                    relaxed=not strict,
+                    closing=tuple(op.name for op in sim.operators if op.kind == "settle"))
 
     # -- comfort dynamics between plans ---------------------------------------------------------
     def after_action(self, comfort: Comfort, action_id: str, duration_s: float, *,
@@ -303,8 +299,14 @@ class Prospection:
 
 
 def _done(spec: DomainSpec, state: ProblemState) -> bool:
-    """The goal already holds (the empty plan solves the problem)."""
-    return simulate(spec, (), state, ()).valid
+    """The board is done: only the settle_* bookkeeping is left to plan."""
+    return state.cells_left <= 0 and not state.wrong_pending
+
+
+def _rounded(shares: tuple[tuple[str, float], ...]) -> tuple[tuple[str, float], ...]:
+    """Shares sorted and rounded to SHARE_STEP (a cache key and a stable domain text)."""
+    return tuple(sorted((pole, round(round(x / SHARE_STEP) * SHARE_STEP, 3))
+                        for pole, x in shares))
 
 
 def _check_state(state: PlanningState, max_replacements: int) -> None:

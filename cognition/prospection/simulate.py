@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from cognition.personality import TRAITS, trait_of
 from cognition.prospection.bounds import DIGITS, AnyOf, Guard, fluent
 from cognition.prospection.comfort import Comfort
-from cognition.prospection.model import WRONG_PENDING, DomainSpec, Operator
+from cognition.prospection.model import SETTLED, WRONG_PENDING, DomainSpec, Operator
 from cognition.prospection.pddl import ProblemState, goal_bounds, initial_atoms
 
 #: Slack for float sums against bounds (literals have 4 decimals; sums drift ~1e-12).
@@ -104,6 +104,7 @@ def _run(
         if atoms[WRONG_PENDING]:
             reasons.append("a misplaced block is not corrected")
         reasons += [f"{b.pddl()} fails" for b in goal_bounds(spec) if not _holds(b, values)]
+        reasons += [f"pole {p} never settled" for p in poles if not atoms[SETTLED[trait_of(p)]]]
         if reasons:
             raise PlanValidationError(ERR_GOAL.format(reason="; ".join(reasons)))
     return Simulation(comforts=tuple(comforts), cost=round(cost, DIGITS), valid=True,
@@ -120,6 +121,8 @@ def _violation(
             return f"needs ({q}) {'true' if truth else 'false'}"
     if op.needs_cell and cells < 1:
         return "no cell left"
+    if op.needs_done and (cells > 0 or atoms[WRONG_PENDING]):
+        return "the board is not done"
     if op.replaces and replacements >= spec.model.max_replacements:
         return f"already replaced the human {replacements} times"
     for bound in op.guards:

@@ -64,25 +64,43 @@ def test_kairos_and_unified_planning_parse_the_files(personality, verbal):
     assert len(up_problem.actions) == len(pro.operators())
 
 
-@pytest.mark.parametrize(("text", "cheap", "dear"), [
+def kept_comfort(text: str, name: str) -> float:
+    """|comfort| a step leaves the robot's poles (summed; positive: more comfortable)."""
+    from cognition.prospection.comfort import pole_sign
+
+    person = Personality.parse(text)
+    model = ComfortModel()
+    delta = model.delta(person, name, model.duration(name))
+    return sum(pole_sign(p) * delta.get(p[1], 0.0) for p in person.poles())
+
+
+@pytest.mark.parametrize(("text", "kinder", "harsher"), [
     ("A=-1", "replace_human", "human_turn"),
     ("C=-1", "pick_place_wrong", "pick_place_precise"),
     ("C=1", "pick_place_precise", "pick_place_wrong"),
     ("E=1", "tell_human_turn", "notify_turn_sound"),
     ("E=-1", "notify_turn_sound", "tell_human_turn"),
 ])
-def test_costs_encode_personality_preferences(text, cheap, dear):
-    person = Personality.parse(text)
-    assert operator_cost(person, cheap) < operator_cost(person, dear)
+def test_personality_preferences_are_comfort(text, kinder, harsher):
+    """What a robot prefers is what keeps it more comfortable, not an invented cost."""
+    assert kept_comfort(text, kinder) > kept_comfort(text, harsher)
 
 
-def test_replacing_costs_more_than_handing_over_unless_disagreeable():
-    def detour(text: str) -> float:
-        person = Personality.parse(text)
-        return operator_cost(person, "replace_human") - (
-            operator_cost(person, "notify_turn_sound") + operator_cost(person, "human_turn"))
+def test_ordinary_steps_cost_nothing_and_a_motivation_its_expected_shortfall():
+    spec = DomainSpec(Personality.parse("C=1,A=-1"), True, ComfortModel(),
+                      shares=(("HC", 0.8),))
+    costs = {op.name: op.cost for op in build_operators(spec)}
+    assert costs["pick_place_precise"] == costs["human_turn"] == 0.0
+    assert costs["motivate_hc"] == pytest.approx(0.2 * spec.model.reward)
+    assert costs["motivate_la"] == pytest.approx(0.5 * spec.model.reward)   # the prior
+    assert costs["settle_hc_6"] == 0.0 and costs["settle_hc_0"] == spec.model.initial_margin
+    assert operator_cost(spec, "replace_human") == 0.0
 
-    assert detour("A=-1") < 0 < detour("A=0") < detour("A=1")
+
+def test_only_a_disagreeable_robot_replaces_the_human():
+    assert "replace_human" in operator_names("A=-1", True)
+    assert "replace_human" not in operator_names("A=1,C=1", True)
+    assert "replace_human" not in operator_names("C=-1", False)
 
 
 def test_numbers_render_as_plain_pddl_literals():

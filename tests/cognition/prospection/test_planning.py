@@ -173,7 +173,8 @@ def test_validator_reports_unmet_goal_and_unknown_steps():
         validate(spec, ops, state, ["pick_place_precise", "notify_turn_sound"])
     assert not simulate(spec, ops, state, ["fly"]).valid
     assert validate(spec, ops, state,
-                    ["pick_place_precise", "notify_turn_sound", "human_turn"]).valid
+                    ["pick_place_precise", "notify_turn_sound", "human_turn"]
+                    + ["finish", "settle_hc_0"]).valid
 
 
 def test_write_files_for_researchers(tmp_path: Path):

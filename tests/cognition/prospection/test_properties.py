@@ -28,7 +28,7 @@ def test_every_state_has_a_valid_plan(c, e, a, mc, me, ma, cells, robot_turn, ve
     person = Personality(c=c, e=e, a=a)
     sign = {t: (w > 0) - (w < 0) for t, w in zip("CEA", (c, e, a), strict=True)}
     comfort = Comfort(sign["C"] * mc, sign["E"] * me, sign["A"] * ma)
-    pro = Prospection(person, verbal=verbal, rng=random.Random(seed))   # jittered costs
+    pro = Prospection(person, verbal=verbal, rng=random.Random(seed))
     state = PlanningState(comfort, cells, robot_turn, replacements, verbal,
                           wrong_pending=wrong, human_notified=notified and not robot_turn)
     plan = pro.plan(state)                      # validated by our simulator inside plan()
