@@ -92,6 +92,12 @@ PoleRule = Literal["weighted", "catalogue"]
 POLE_RULES: tuple[PoleRule, ...] = ("weighted", "catalogue")
 ERR_POLE_RULE = "unknown pole rule {rule!r}: choose one of " + ", ".join(POLE_RULES)
 
+#: When the robot fixes its own misplaced (off-centre) blocks (see `Dispatcher._due`).
+SelfCorrection = Literal["now", "at_end", "human"]
+SELF_CORRECTIONS: tuple[SelfCorrection, ...] = ("now", "at_end", "human")
+ERR_SELF_CORRECTION = ("unknown self-correction {value!r}: choose one of "
+                       + ", ".join(SELF_CORRECTIONS))
+
 
 class DispatcherError(RuntimeError):
     """The loop cannot continue (too many steps, a human who never makes a possible move)."""
@@ -111,11 +117,19 @@ class DispatcherConfig:
         "catalogue": the action's catalogue pole whenever the robot has it (every precise
         placement of an HC robot is HC), otherwise the weighted draw. A motivational action
         is always driven by the pole it motivates.
+    self_correction: when the robot re-centres a block it placed off-centre itself (a wrong
+        placement): "now" at once, "at_end" once the board is full (the mistake stays in
+        sight during the game, the board still ends correct), "human" never (left to the
+        participant: the game ends with it off-centre). A block the robot dropped in a cell
+        that is not its own is moved at once under every setting, since the other player
+        needs that cell and the game must always be completable; the human's misplaced
+        blocks are always corrected at once.
     """
 
     language: str = "en"
     parameter_poles: Literal["weighted", "all"] = "weighted"
     pole_rule: PoleRule = "weighted"
+    self_correction: SelfCorrection = "at_end"
     max_steps: int = 400
     max_human_retries: int = 5
     mismatch_gain: float = 0.5
@@ -123,6 +137,8 @@ class DispatcherConfig:
     def __post_init__(self) -> None:
         if self.pole_rule not in POLE_RULES:
             raise ValueError(ERR_POLE_RULE.format(rule=self.pole_rule))
+        if self.self_correction not in SELF_CORRECTIONS:
+            raise ValueError(ERR_SELF_CORRECTION.format(value=self.self_correction))
 
 
 class Dispatcher:
@@ -270,8 +286,20 @@ class Dispatcher:
         board = self.embodiment.observe_board()
         self.semantic.see_board(board)
         self.game.accept(board)
-        self.semantic.wrong_pending = bool(self.game.corrections(board))
+        self.semantic.wrong_pending = bool(self._due(board))
         return board
+
+    def _due(self, board: BoardObservation, *, end: bool = False) -> tuple[Correction, ...]:
+        """The corrections to make now under the study's self-correction setting.
+
+        Only the robot's own off-centre blocks wait ("at_end": until the board is full) or
+        stay ("human"); everything else must be fixed at once for the game to go on.
+        """
+        fixes = self.game.corrections(board)
+        mode = self.config.self_correction
+        if mode == "now" or (mode == "at_end" and end):
+            return fixes
+        return tuple(f for f in fixes if not (f.kind == "realign" and f.colour == ROBOT))
 
     # --- planning ----------------------------------------------------------------------------
     def _planning_state(self) -> Any:
@@ -608,10 +636,10 @@ class Dispatcher:
             self._correct_all(None)
             self._replan_reason = self._replan_reason or "correction"
 
-    def _correct_all(self, step: PlanStep | None) -> None:
-        """Fix every misplaced or off-centre block perception sees."""
+    def _correct_all(self, step: PlanStep | None, *, end: bool = False) -> None:
+        """Fix every misplaced or off-centre block perception sees that is due (`_due`)."""
         board = self.embodiment.observe_board()
-        for fix in self.game.corrections(board):
+        for fix in self._due(board, end=end):
             self._correct(step, fix)
             step = None  # only the first correction is the planned one
         self._observe_board()
@@ -634,10 +662,10 @@ class Dispatcher:
         if not self.game.is_complete() and self.semantic.cells_left > 0:
             return False
         board = self.embodiment.observe_board()
-        if self.game.corrections(board):
-            self._correct_all(None)
+        if self._due(board, end=True):
+            self._correct_all(None, end=True)
             board = self.embodiment.observe_board()
-            if self.game.corrections(board):
+            if self._due(board, end=True):
                 return False  # a correction failed: the next step plans it again
         return self.game.is_complete() or is_valid_final(board.cells)
 
@@ -647,6 +675,8 @@ class Dispatcher:
         self.finished = True
         board = self.embodiment.observe_board()
         valid = is_valid_final(board.cells) and not board.misaligned
+        if board.misaligned:
+            self.stats["left_off_centre"] = len(board.misaligned)
         self.end_event = EndEvent(
             t=self.clock(), board=board.as_text(), valid=valid,
             robot_started=bool(self.semantic.robot_started), n_actions=self._n_actions,

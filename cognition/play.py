@@ -20,7 +20,7 @@ from typing import TextIO
 
 from cognition.assembly import DispatcherEdges, build_dispatcher
 from cognition.clock import SimClock
-from cognition.dispatcher import POLE_RULES, Dispatcher, PoleRule
+from cognition.dispatcher import POLE_RULES, Dispatcher, PoleRule, SelfCorrection
 from cognition.events import EndEvent, Event
 from cognition.parameters import ParameterGenerator
 from cognition.personality import Personality, PersonalityError
@@ -111,11 +111,14 @@ def build_game(
     reproducible: bool = True,
     pddl_dir: Path | None = None,
     pole_rule: PoleRule = "weighted",
+    self_correction: SelfCorrection = "at_end",
+    dominance_rule: str = "sum",
 ) -> Game:
     """Wire a Dispatcher to a TextEmbodiment and a SimulatedUser, all seeded from `seed`.
 
     `reproducible=False` keeps the planner's own (wall-clock bounded) search, as live
-    sessions do. `pole_rule` chooses which pole drives each action (`DispatcherConfig`).
+    sessions do. `pole_rule` chooses which pole drives each action, `self_correction` when
+    the robot fixes its own off-centre blocks (`DispatcherConfig`); `dominance_rule` who starts.
     With `pddl_dir`, each plan's PDDL domain, problem and plan are written there (numbered),
     so a researcher can open what the planner solved.
     """
@@ -154,7 +157,8 @@ def build_game(
     )
     dispatcher = build_dispatcher(personality, verbal=verbal, seed=seed, edges=edges,
                                   engine=reproducible_engine(planner) if reproducible else planner,
-                                  pole_rule=pole_rule)
+                                  pole_rule=pole_rule, self_correction=self_correction,
+                                  dominance_rule=dominance_rule)
     return Game(dispatcher=dispatcher, embodiment=embodiment, user=user, clock=clock,
                 events=events)
 

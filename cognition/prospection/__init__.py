@@ -5,7 +5,7 @@ Usage by the dispatcher::
     from cognition.prospection import Prospection, PlanningState
     pro = Prospection(personality, verbal=True, engine="kairos", rng=random.Random(seed))
     comfort = pro.initial_comfort()                       # Comfort(c, e, a), signed
-    robot_first = pro.robot_starts()                      # dominance rule (dominance.py)
+    robot_first = pro.robot_starts()                      # the study's dominance rule
     plan = pro.plan(PlanningState(comfort, cells_left=9, robot_turn=robot_first,
                                   replacements_done=0, verbal=True, wrong_pending=False,
                                   human_notified=False))
@@ -42,13 +42,13 @@ replan, prospection (this facade), bench (run_bench), __main__ (plan one state f
 Additions to contracts.md (all with defaults, nothing removed): PlanningState.human_notified;
 PlanStep.correction / duration_s / pddl_action / motivational_pole; Plan.cost / relaxed / first /
 action_ids() / to_dict() / ipc(); Prospection(threshold=None -> ComfortModel's 5.0, model=,
-jitter=); after_action(correction=); Prospection.needs_replan / below_threshold / domain /
+dominance_rule=); after_action(correction=); Prospection.needs_replan / below_threshold / domain /
 problem / operators; write_files(stem=); NoPlanError; engines: PlannerEngine protocol,
 KairosEngine, EnhspEngine, get_engine, PlannerError, PlannerTimeoutError.
 """
 
 from cognition.prospection.comfort import Comfort, ComfortModel
-from cognition.prospection.dominance import robot_starts
+from cognition.prospection.dominance import DOMINANCE_RULES, DominanceRule, robot_starts
 from cognition.prospection.engines import (
     EnhspEngine,
     KairosEngine,
@@ -68,9 +68,11 @@ from cognition.prospection.replan import REPLAN_TOLERANCE, needs_replan
 from cognition.prospection.simulate import PlanValidationError
 
 __all__ = [
+    "DOMINANCE_RULES",
     "REPLAN_TOLERANCE",
     "Comfort",
     "ComfortModel",
+    "DominanceRule",
     "EnhspEngine",
     "KairosEngine",
     "NoPlanError",

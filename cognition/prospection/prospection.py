@@ -146,6 +146,7 @@ class Prospection:
         threshold: float | None = None,
         rng: random.Random | None = None,
         model: ComfortModel | None = None,
+        dominance_rule: str = "sum",
     ) -> None:
         self.personality = personality
         self.verbal = verbal
@@ -153,6 +154,9 @@ class Prospection:
         base = model or ComfortModel()
         self.model = base if threshold is None else dataclasses.replace(base, threshold=threshold)
         self.rng = rng   # kept for callers; planning itself is deterministic
+        if dominance_rule not in dominance.DOMINANCE_RULES:
+            raise ValueError(dominance.ERR_RULE.format(rule=dominance_rule))
+        self.dominance_rule = dominance_rule
         self._last_user: tuple[str, str] | None = None
         self._tables: dict[tuple[object, ...], tuple[tuple[Operator, ...], DomainTemplate]] = {}
 
@@ -197,8 +201,8 @@ class Prospection:
         return self.model.initial(self.personality)
 
     def robot_starts(self) -> bool:
-        """Dominance: see cognition.prospection.dominance for the rule and its mixed cases."""
-        return dominance.robot_starts(self.personality)
+        """Dominance: the study's rule (cognition.prospection.dominance) and its ties."""
+        return dominance.robot_starts(self.personality, self.dominance_rule)
 
     # -- planning -------------------------------------------------------------------------------
     def plan(self, state: PlanningState) -> Plan:

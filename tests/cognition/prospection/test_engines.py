@@ -73,16 +73,21 @@ def generated(count: int, seed: int) -> list[Case]:
 
 def check(engine: PlannerEngine, case: Case) -> bool:
     """Solve and validate; True if a plan was found."""
+    return plan_value(engine, case) is not None
+
+
+def plan_value(engine: PlannerEngine, case: Case) -> float | None:
+    """Solve and validate; the plan's metric value (comfort deficit), None if no plan."""
     names = engine.solve(case.domain, case.problem)
     if names is None:
-        return False
+        return None
     ops = build_operators(case.spec)
     ours = simulate(case.spec, ops, case.state, names)
     assert ours.valid, (engine.name, ours.reason)
     plan = kairos.parse_plan("".join(f"({n})\n" for n in names))
     report = kairos.validate_plan(case.domain, case.problem, plan)
     assert report.valid, (engine.name, report.diagnostics)
-    return True
+    return ours.cost
 
 
 def test_kairos_solves_every_solvable_case_and_proves_the_rest():
@@ -108,6 +113,20 @@ def test_kairos_and_enhsp_agree_on_generated_problems():
         found_e = check(enhsp, case)
         assert found_k == found_e
         assert case.solvable is None or found_k is case.solvable
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(shutil.which("java") is None, reason="ENHSP needs Java 17")
+def test_kairos_and_optimal_enhsp_agree_on_the_plan_value():
+    """The metric is the comfort deficit: kairos' optimum equals ENHSP's proven optimum
+    (A* + hrmax), so neither engine settles for a less comfortable plan."""
+    cases = [c for c in generated(8, seed=5) if c.solvable is not False][:4]
+    kairos_engine, enhsp = KairosEngine(), EnhspEngine(search="opt")
+    values = [(plan_value(kairos_engine, c), plan_value(enhsp, c)) for c in cases]
+    assert all(k is not None for k, _ in values)
+    for k, e in values:
+        assert e == pytest.approx(k, abs=1e-6)
+    assert len({k for k, _ in values}) > 1   # different problems, different deficits
 
 
 def test_get_engine_by_name_and_passthrough():
