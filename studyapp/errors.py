@@ -13,6 +13,12 @@ UNKNOWN_STUDY = "There is no study with the slug {slug!r}."
 DUPLICATE_STUDY_SLUG = "A study with the slug {slug!r} already exists."
 NO_CONDITIONS = "A study needs at least one condition."
 UNKNOWN_POLE_RULE = "Unknown pole rule {rule!r}: choose 'weighted' (the paper's) or 'catalogue'."
+UNKNOWN_SELF_CORRECTION = (
+    "Unknown self-correction {value!r}: choose 'at_end' (the paper's), 'now' or 'human'."
+)
+UNKNOWN_DOMINANCE_RULE = (
+    "Unknown dominance rule {value!r}: choose 'sum' (the paper's), 'sum_robot_ties', 'either_pole' or 'human_first'."
+)
 UNKNOWN_MEMORY_PERSISTENCE = (
     "Unknown memory setting {value!r}: choose 'participant' (carried over, the paper's) or 'session' (fresh)."
 )

@@ -43,6 +43,23 @@ class MemoryPersistence(models.TextChoices):
     SESSION = "session", "Fresh: every session starts from the initial memory"
 
 
+class SelfCorrection(models.TextChoices):
+    """`cognition.dispatcher.SELF_CORRECTIONS`: when the robot fixes its own off-centre blocks."""
+
+    AT_END = "at_end", "At the end: its mistakes stay in sight during the game, fixed once the board is full (paper)"
+    NOW = "now", "At once: the robot re-centres a block it placed off-centre straight away"
+    HUMAN = "human", "Left to the participant: the robot never re-centres its own blocks"
+
+
+class DominanceRule(models.TextChoices):
+    """`cognition.prospection.dominance.DOMINANCE_RULES`: who places the first block."""
+
+    SUM = "sum", "Extroversion minus agreeableness; a tie lets the participant start (paper)"
+    SUM_ROBOT_TIES = "sum_robot_ties", "Extroversion minus agreeableness; a tie lets the robot start"
+    EITHER_POLE = "either_pole", "The robot starts if it is extrovert or disagreeable"
+    HUMAN_FIRST = "human_first", "The participant always starts"
+
+
 class Study(models.Model):
     """A study: its design (conditions, personalities, schedule) and its settings."""
 
@@ -77,6 +94,14 @@ class Study(models.Model):
     memory_persistence = models.CharField(
         max_length=12, choices=MemoryPersistence.choices, default=MemoryPersistence.PARTICIPANT,
         help_text="Whether the robot's Episodic Memory of a participant carries over from one session to the next.",
+    )
+    self_correction = models.CharField(
+        max_length=12, choices=SelfCorrection.choices, default=SelfCorrection.AT_END,
+        help_text="When the robot re-centres a block it placed off-centre itself.",
+    )
+    dominance_rule = models.CharField(
+        max_length=16, choices=DominanceRule.choices, default=DominanceRule.SUM,
+        help_text="Who places the first block, from the robot's personality.",
     )
     created_at = models.DateTimeField(auto_now_add=True)
     created_by = models.ForeignKey(

@@ -65,5 +65,6 @@ def report_input(*, study: Study, include_pilot: bool = False, include_dropouts:
         include_pilot=include_pilot,
         include_dropouts=include_dropouts,
         min_theme_count=min_theme_count,
-        design={"pole_rule": study.pole_rule, "memory_persistence": study.memory_persistence},
+        design={"pole_rule": study.pole_rule, "memory_persistence": study.memory_persistence,
+                "self_correction": study.self_correction, "dominance_rule": study.dominance_rule},
     )

@@ -10,7 +10,7 @@ from questionnaires import errors as q_errors
 from questionnaires.instruments import DEFAULT_INSTRUMENTS, registry, researcher_label
 from questionnaires.services import REQUIRED_INSTRUMENT
 from studyapp.design.services import PAPER_CONDITIONS, PersonalitySpec
-from studyapp.models import MemoryPersistence, PoleRule, Study
+from studyapp.models import DominanceRule, MemoryPersistence, PoleRule, SelfCorrection, Study
 
 CUSTOM_LINE_HELP = "One personality per line, as 'LABEL: C=1,E=-1,A=0'. Leave empty for the paper's 12."
 BAD_CUSTOM_LINE = "Line {n}: {error}"
@@ -57,6 +57,18 @@ class StudyCreateForm(forms.Form):
         help_text="Carried over, the robot's Episodic Memory learns each participant's reactions across their sessions "
                   "(as the paper's architecture tailors itself to the user); fresh, every session starts alike.",
     )
+    self_correction = forms.ChoiceField(
+        choices=SelfCorrection.choices, initial=SelfCorrection.AT_END, required=False,
+        label="The robot's own mistakes",
+        help_text="When the robot re-centres a block it placed off-centre. At the end (the paper's unscrupulous robot "
+                  "'makes mistakes'), participants see them during the game and the board still ends correct. A block "
+                  "dropped in the participant's cell is always moved at once, so every game can finish.",
+    )
+    dominance_rule = forms.ChoiceField(
+        choices=DominanceRule.choices, initial=DominanceRule.SUM, required=False, label="Who starts",
+        help_text="Which personalities place the first block. The paper: an extrovert or disagreeable robot starts; "
+                  "the rules differ where the two traits tie (an extrovert and agreeable robot, say).",
+    )
     personalities = forms.CharField(
         widget=forms.Textarea(attrs={"rows": 4}), required=False, help_text=CUSTOM_LINE_HELP
     )
@@ -75,6 +87,14 @@ class StudyCreateForm(forms.Form):
     def clean_memory_persistence(self) -> str:
         """Left out, a study carries memory over (the paper's)."""
         return self.cleaned_data["memory_persistence"] or MemoryPersistence.PARTICIPANT
+
+    def clean_self_correction(self) -> str:
+        """Left out, the robot's mistakes stay in sight until the end (the paper-closest)."""
+        return self.cleaned_data["self_correction"] or SelfCorrection.AT_END
+
+    def clean_dominance_rule(self) -> str:
+        """Left out, the paper's rule."""
+        return self.cleaned_data["dominance_rule"] or DominanceRule.SUM
 
     def clean_personalities(self) -> list[PersonalitySpec] | None:
         """Parse custom lines with the cognition library's parser, so errors read the same."""

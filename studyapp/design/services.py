@@ -18,12 +18,14 @@ from studyapp.design import schedule
 from studyapp.errors import StudyError
 from studyapp.models import (
     Condition,
+    DominanceRule,
     MemoryPersistence,
     Participant,
     Personality,
     PoleRule,
     ScheduleEntry,
     ScheduleRow,
+    SelfCorrection,
     Session,
     Study,
 )
@@ -128,12 +130,17 @@ def _write_rows(*, study: Study, condition: Condition, rows: Sequence[schedule.S
         )
 
 
-def _check_robot_choices(pole_rule: str, memory_persistence: str) -> None:
+def _check_robot_choices(pole_rule: str, memory_persistence: str, self_correction: str = SelfCorrection.AT_END,
+                         dominance_rule: str = DominanceRule.SUM) -> None:
     """The robot's design choices are named settings: an unknown one is refused, in words."""
     if pole_rule not in PoleRule.values:
         raise StudyError(errors.UNKNOWN_POLE_RULE.format(rule=pole_rule))
     if memory_persistence not in MemoryPersistence.values:
         raise StudyError(errors.UNKNOWN_MEMORY_PERSISTENCE.format(value=memory_persistence))
+    if self_correction not in SelfCorrection.values:
+        raise StudyError(errors.UNKNOWN_SELF_CORRECTION.format(value=self_correction))
+    if dominance_rule not in DominanceRule.values:
+        raise StudyError(errors.UNKNOWN_DOMINANCE_RULE.format(value=dominance_rule))
 
 
 def _set_instruments(study: Study, instruments: Sequence[str], actor: Any) -> None:
@@ -180,31 +187,37 @@ def study_create(
     webcam: bool = False,
     pole_rule: str = PoleRule.WEIGHTED,
     memory_persistence: str = MemoryPersistence.PARTICIPANT,
+    self_correction: str = SelfCorrection.AT_END,
+    dominance_rule: str = DominanceRule.SUM,
 ) -> Study:
     """Create a study with its design and its whole counterbalanced schedule, or nothing at all.
 
     ``instruments``: what is asked after each session (None: the paper's BFI-10 + open question);
     ``webcam``: participants are asked for their camera so the robot perceives their emotion;
     ``pole_rule``: which of the robot's poles shapes each action (`cognition.dispatcher.POLE_RULES`);
-    ``memory_persistence``: whether the robot's Episodic Memory of a participant carries over.
+    ``memory_persistence``: whether the robot's Episodic Memory of a participant carries over;
+    ``self_correction``: when the robot re-centres its own off-centre blocks (`cognition.dispatcher`);
+    ``dominance_rule``: who places the first block (`cognition.prospection.dominance`).
     """
     personalities = list(personalities if personalities is not None else paper_personalities())
     _validate_design(conditions, personalities, sessions_per_participant)
     if Study.objects.filter(slug=slug).exists():
         raise StudyError(errors.DUPLICATE_STUDY_SLUG.format(slug=slug))
-    _check_robot_choices(pole_rule, memory_persistence)
+    _check_robot_choices(pole_rule, memory_persistence, self_correction, dominance_rule)
     study = Study.objects.create(
         name=name, slug=slug, sessions_per_participant=sessions_per_participant,
         participants_per_condition=participants_per_condition, language=language, seed=seed,
         consent_text=consent_text, status=status, created_by=created_by, webcam=webcam,
-        pole_rule=pole_rule, memory_persistence=memory_persistence,
+        pole_rule=pole_rule, memory_persistence=memory_persistence, self_correction=self_correction,
+        dominance_rule=dominance_rule,
     )
     if instruments is not None:
         _set_instruments(study, instruments, created_by)
     _write_design(study, conditions, personalities)
     audit_record(actor=created_by, study=study, action="study_create", target=slug,
                  details={"conditions": [c.key for c in conditions], "personalities": len(personalities),
-                          "pole_rule": pole_rule, "memory_persistence": memory_persistence})
+                          "pole_rule": pole_rule, "memory_persistence": memory_persistence,
+                          "self_correction": self_correction, "dominance_rule": dominance_rule})
     return study
 
 

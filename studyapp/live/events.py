@@ -28,7 +28,9 @@ Session kinds
                 attempt, language, threshold, initial comfort, resumed, embodiment,
                 generator?, pole_rule (which pole drives each action: weighted|catalogue),
                 memory_persistence (participant|session), memory_from (the index of the
-                session whose final Episodic Memory this game starts from, or None)
+                session whose final Episodic Memory this game starts from, or None),
+                self_correction (when the robot re-centres its own blocks: at_end|now|human),
+                dominance_rule (who starts: sum|sum_robot_ties|either_pole|human_first)
     speech      what the browser speaks: text, lang (BCP-47), volume, rate, pitch
     sound       the Not-Speaking turn chime: notes_hz, note_s, gap_s, volume
     turn        whose turn it is now: turn (robot|human), board
@@ -106,6 +108,7 @@ SCHEMA: Mapping[str, Mapping[str, Field]] = {
         "comfort": _f(DICT), "resumed": _f(BOOL), "embodiment": _f(STR),
         "generator": _f(STR, required=False), "pole_rule": _f(STR),
         "memory_persistence": _f(STR), "memory_from": _f(INT, NONE),
+        "self_correction": _f(STR), "dominance_rule": _f(STR),
     },
     "speech": {"text": _f(STR), "lang": _f(STR), "volume": _f(NUM), "rate": _f(NUM),
                "pitch": _f(NUM), "action": _f(STR, NONE, required=False)},

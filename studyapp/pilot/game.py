@@ -74,7 +74,8 @@ def play_pilot_game(*, session: Session, bot: SimulatedParticipant, config: Live
     episodic, memory_from = carried_memory(session=session)
     dispatcher = build_dispatcher(personality, verbal=verbal, seed=seed, edges=edges,
                                   engine=reproducible_engine(config.planner), pole_rule=study.pole_rule,
-                                  episodic=episodic)
+                                  episodic=episodic, self_correction=study.self_correction,
+                                  dominance_rule=study.dominance_rule)
     try:
         embodiment.setup()
         embodiment.reset(seed)

@@ -65,6 +65,8 @@ def study_create(request: HttpRequest) -> HttpResponse:
                 webcam=data["webcam"],
                 pole_rule=data["pole_rule"],
                 memory_persistence=data["memory_persistence"],
+                self_correction=data["self_correction"],
+                dominance_rule=data["dominance_rule"],
             )
         except StudyError as exc:
             form.add_error(None, exc.message)

@@ -17,7 +17,7 @@ SCORES_FILE = "scores_wide.csv"
 RESPONSES_FILE = "responses_long.csv"
 CODES_FILE = "codes.csv"
 BEHAVIOUR_FILE = "behaviour.csv"
-DESIGN_COLUMNS = ("pole_rule", "memory_persistence")
+DESIGN_COLUMNS = ("pole_rule", "memory_persistence", "self_correction", "dominance_rule")
 MISSING_FILE = "export directory {directory} has no {name}"
 
 # Text columns must stay text even when every value looks numeric (participant "001").

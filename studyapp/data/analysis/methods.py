@@ -106,6 +106,20 @@ DESIGN_SENTENCES: dict[str, dict[str, str]] = {
                        "to the next",
         "session": "the robot's Episodic Memory started from the same initial table in every session",
     },
+    "self_correction": {
+        "at_end": "the robot left the blocks it had itself placed off-centre in sight until the board was full "
+                  "and re-centred them then",
+        "now": "the robot re-centred a block it had itself placed off-centre straight away",
+        "human": "the robot never re-centred the blocks it had itself placed off-centre",
+    },
+    "dominance_rule": {
+        "sum": "the robot placed the first block when its extroversion weight exceeded its agreeableness weight "
+               "(ties let the participant start)",
+        "sum_robot_ties": "the robot placed the first block when its extroversion weight was at least its "
+                          "agreeableness weight",
+        "either_pole": "the robot placed the first block when it was extrovert or disagreeable",
+        "human_first": "the participant always placed the first block",
+    },
 }
 
 

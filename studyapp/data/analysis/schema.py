@@ -119,7 +119,9 @@ class ReportInput:
     ``seed`` is the study's seed (shown in the footer; also seeds the plot jitter).
     ``scales`` maps each reported scale to its (item, reverse-keyed) pairs.
     ``design`` names the study's robot design choices the methods paragraph states
-    (``pole_rule``: weighted|catalogue, ``memory_persistence``: participant|session); empty
+    (``pole_rule``: weighted|catalogue, ``memory_persistence``: participant|session,
+    ``self_correction``: at_end|now|human, ``dominance_rule``: sum|sum_robot_ties|either_pole|
+    human_first); empty
     when unknown (an export folder from before they were recorded).
     """
 

@@ -116,6 +116,12 @@ FILES: Mapping[str, list[Column]] = {
            "Whether the robot's Episodic Memory carried over between the participant's sessions"),
         _c("memory_from", "integer", "session index or empty",
            "The session whose final Episodic Memory this game started from (empty: the initial table)"),
+        _c("self_correction", "string", "at_end, now, human",
+           "When the robot re-centred its own off-centre blocks: once the board was full (at_end, the paper-closest), "
+           "at once (now), or never (human)"),
+        _c("dominance_rule", "string", "sum, sum_robot_ties, either_pole, human_first",
+           "Who placed the first block: w_E - w_A > 0 with ties to the participant (sum, the paper's), ties to the "
+           "robot, either dominant pole, or always the participant"),
         _c("n_actions", "integer", ">= 0", "Robot actions executed (current attempt)"),
         _c("n_placements", "integer", ">= 0",
            "Blocks the robot picked and placed (precise, wrong, replacing the human, corrections)"),

@@ -177,6 +177,7 @@ def behaviour_rows(study: Study, options: ExportOptions) -> Iterator[dict[str, A
             "pilot": s.participant.pilot, "status": s.status, "embodiment": start.get("embodiment", ""),
             "pole_rule": start.get("pole_rule", ""), "memory_persistence": start.get("memory_persistence", ""),
             "memory_from": start.get("memory_from") or "",
+            "self_correction": start.get("self_correction", ""), "dominance_rule": start.get("dominance_rule", ""),
             **rounded(behaviour_measures(events)),
         }
 

@@ -57,7 +57,8 @@ def generator_label(generator: ParameterGenerator) -> str:
 def start_payload(*, session: Session, personality: Personality, verbal: bool, prospection: Any, comfort: Any,
                   resumed: bool, embodiment: str, memory_from: int | None = None) -> dict[str, Any]:
     """The ``start`` event every game records first (live or pilot): what the robot is and begins with,
-    and the study's design choices that shape it (pole rule, memory carried over from which session)."""
+    and the study's design choices that shape it (pole rule, memory carried over from which session, when the
+    robot corrects its own mistakes, who starts)."""
     study = session.participant.study
     return {
         "generator": generator_label(shared_generator()),
@@ -66,7 +67,7 @@ def start_payload(*, session: Session, personality: Personality, verbal: bool, p
         "attempt": session.attempt, "language": study.language,
         "threshold": float(prospection.model.threshold), "comfort": comfort.to_dict(), "resumed": resumed,
         "embodiment": embodiment, "pole_rule": study.pole_rule, "memory_persistence": study.memory_persistence,
-        "memory_from": memory_from,
+        "memory_from": memory_from, "self_correction": study.self_correction, "dominance_rule": study.dominance_rule,
     }
 
 

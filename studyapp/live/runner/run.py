@@ -162,7 +162,9 @@ def _start(run: LiveRun) -> Dispatcher:
     episodic, memory_from = (None, None) if snapshot else live_selectors.carried_memory(session=session)
     dispatcher = build_dispatcher(run.personality, verbal=verbal, seed=seed, engine=run.config.planner,
                                   edges=run.edges, snapshot=snapshot,
-                                  pole_rule=session.participant.study.pole_rule, episodic=episodic)
+                                  pole_rule=session.participant.study.pole_rule, episodic=episodic,
+                                  self_correction=session.participant.study.self_correction,
+                                  dominance_rule=session.participant.study.dominance_rule)
     if snapshot:
         restore_board(run.inner, snapshot)
     run.heartbeat.start()

@@ -49,7 +49,8 @@ def test_frames_have_the_schema_and_types(study):
     assert not wide.pilot.any()
     assert data.seed == study.seed and data.study == study.name
     assert list(data.codes.code) == ["slow"] and list(data.codes.opposite) == ["fast"]
-    assert data.design == {"pole_rule": "weighted", "memory_persistence": "participant"}
+    assert data.design == {"pole_rule": "weighted", "memory_persistence": "participant",
+                           "self_correction": "at_end", "dominance_rule": "sum"}
 
 
 def test_pilots_only_when_asked(study):
@@ -82,7 +83,8 @@ def test_study_report_writes_the_report_and_audits(study, tmp_path):
 
     from studyapp.data.analysis.methods import design_sentence
 
-    stated = design_sentence({"pole_rule": "weighted", "memory_persistence": "participant"}).strip()
+    stated = design_sentence({"pole_rule": "weighted", "memory_persistence": "participant",
+                              "self_correction": "at_end", "dominance_rule": "sum"}).strip()
     assert html.escape(stated) in (tmp_path / "report.html").read_text()  # the methods paragraph says it
     table2 = pd.read_csv(tmp_path / "table2_poles.csv")
     assert {"trait", "condition", "u", "p", "p_holm"} <= set(table2.columns)

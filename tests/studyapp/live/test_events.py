@@ -68,4 +68,5 @@ def test_start_records_the_study_pole_rule():
     with pytest.raises(EventSchemaError) as err:
         validate("start", start)
     assert str(err.value) == event_schema.ERR_MISSING.format(kind="start", field="pole_rule")
-    validate("start", {**start, "pole_rule": "weighted", "memory_persistence": "participant", "memory_from": None})
+    validate("start", {**start, "pole_rule": "weighted", "memory_persistence": "participant", "memory_from": None,
+                       "self_correction": "at_end", "dominance_rule": "sum"})
