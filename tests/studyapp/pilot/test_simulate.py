@@ -36,6 +36,7 @@ def test_pilot_runs_real_sessions_and_never_touches_the_balance(small_study, tmp
         assert start["generator"].split(":")[0] in ("model", "rules")  # the data says which generator acted
         assert result.generator == start["generator"]  # ... and so does the pilot's summary
         assert start["pole_rule"] == "weighted" and start["memory_from"] is None  # the study's design choices
+        assert (start["self_correction"], start["dominance_rule"]) == ("at_end", "sum")
         assert s.memory["episodic_end"]["condition"] == s.participant.condition.key  # kept for a next session
         perception = SessionEvent.objects.filter(session=s, kind="perception").first().payload
         assert perception["source"] == "bot"
