@@ -20,11 +20,12 @@ from typing import TextIO
 
 from cognition.assembly import DispatcherEdges, build_dispatcher
 from cognition.clock import SimClock
-from cognition.dispatcher import POLE_RULES, Dispatcher, PoleRule, SelfCorrection
+from cognition.dispatcher import POLE_RULES, SELF_CORRECTIONS, Dispatcher, PoleRule, SelfCorrection
 from cognition.events import EndEvent, Event
 from cognition.parameters import ParameterGenerator
 from cognition.personality import Personality, PersonalityError
 from cognition.prospection import (
+    DOMINANCE_RULES,
     KairosEngine,
     Plan,
     PlannerEngine,
@@ -200,6 +201,12 @@ def main(argv: Sequence[str] | None = None, out: TextIO | None = None) -> int:
     parser.add_argument("--pole-rule", choices=POLE_RULES, default="weighted",
                         help="weighted: each action draws one of the robot's poles by |w| (the authors' "
                              "rule); catalogue: an action's own pole when the robot has it")
+    parser.add_argument("--self-correction", choices=SELF_CORRECTIONS, default="at_end",
+                        help="when the robot re-centres its own off-centre blocks: at_end (default), now, "
+                             "or human (never)")
+    parser.add_argument("--dominance-rule", choices=DOMINANCE_RULES, default="sum",
+                        help="who starts: sum (w_E - w_A > 0, ties to the human; the paper's), "
+                             "sum_robot_ties, either_pole, human_first")
     parser.add_argument("--json", action="store_true", help="one JSON object per event")
     parser.add_argument("--pddl-dir", type=Path, default=None,
                         help="write every plan's PDDL domain/problem/plan into this folder")
@@ -220,7 +227,8 @@ def main(argv: Sequence[str] | None = None, out: TextIO | None = None) -> int:
 
     game = build_game(personality, verbal=CONDITIONS[args.condition], seed=args.seed,
                       planner=args.planner, generator=generator, on_event=show,
-                      language=args.language, pddl_dir=args.pddl_dir, pole_rule=args.pole_rule)
+                      language=args.language, pddl_dir=args.pddl_dir, pole_rule=args.pole_rule,
+                      self_correction=args.self_correction, dominance_rule=args.dominance_rule)
     end = game.run()
     return 0 if end.valid else 1
 
