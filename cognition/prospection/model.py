@@ -255,34 +255,36 @@ def build_operators(spec: DomainSpec) -> tuple[Operator, ...]:
 def settle_operators(spec: DomainSpec) -> tuple[Operator, ...]:
     """The metric as actions: once the board is done, each pole settles at the highest tier
     its comfort reaches, paying the deficit below the comfortable level (constant costs, so
-    both engines optimise it exactly; a final-state metric is not supported by kairos)."""
+    both engines optimise it exactly; kairos does not optimise a final-state metric).
+
+    The poles settle in a fixed order (the first one closes the game), so a planner never
+    explores the same ending in another order.
+    """
     m = spec.model
-    out = [finish_operator()] if spec.personality.poles() else []
-    for pole in spec.personality.poles():
+    out = []
+    poles = spec.personality.poles()
+    for index, pole in enumerate(poles):
         trait = trait_of(pole)
+        requires = ({GAME_OVER: False} if index == 0
+                    else {SETTLED[trait_of(poles[index - 1])]: True, SETTLED[trait]: False})
         for k in range(m.tiers() + 1):
             level = m.threshold + k * m.tier_step
             out.append(Operator(
                 name=f"settle_{pole.lower()}_{k}", action_id="settle", kind="settle", pole=pole,
-                duration_s=0.0, requires={GAME_OVER: True, SETTLED[trait]: False},
-                sets={SETTLED[trait]: True}, comfort_delta=MappingProxyType({}),
+                duration_s=0.0, requires=requires, sets={SETTLED[trait]: True, GAME_OVER: True},
+                comfort_delta=MappingProxyType({}),
                 cost=round(max(m.comfortable - level, 0.0), 3), guard="tier",
                 needs_done=True, guards=(threshold_bound(pole, level),)))
     return tuple(out)
-
-
-def finish_operator() -> Operator:
-    """`finish`: closes the game once the board is done (then only settling is possible)."""
-    return Operator(name="finish", action_id="settle", kind="settle", pole=None, duration_s=0.0,
-                    requires={GAME_OVER: False}, sets={GAME_OVER: True},
-                    comfort_delta=MappingProxyType({}), cost=0.0, guard="tier", needs_done=True)
 
 
 def _guarded(spec: DomainSpec, ops: tuple[Operator, ...]) -> tuple[Operator, ...]:
     """Attach each operator's comfort guards, computed once on the full table.
 
     Pruning later removes operators but must not move a guard (the motivation window depends
-    on the table), so the guards travel with the operators. A motivation must not push another
+    on the table), so the guards travel with the operators. A motivation is allowed while its
+    pole is within the needed window of the threshold or below the comfortable level less one
+    metric tier (above that it could not lower the deficit by a tier). A motivation must not push another
     pole under the threshold either, unless that pole is already under it (then it can only
     be restored by its own motivation, which must stay possible).
     """
@@ -294,7 +296,7 @@ def _guarded(spec: DomainSpec, ops: tuple[Operator, ...]) -> tuple[Operator, ...
             others = [q for q in spec.personality.poles() if q != op.pole and spec.strict]
             guards: tuple[Guard, ...] = (
                 window_bound(op.pole, th, max(motivation_window(spec, op.pole, ops),
-                                               spec.model.initial_margin)),
+                                               spec.model.initial_margin - spec.model.tier_step)),
                 *(AnyOf((threshold_bound(q, th, op.comfort_delta.get(trait_of(q), 0.0)),
                          under_bound(q, th)))
                   for q in others),

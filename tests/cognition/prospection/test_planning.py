@@ -174,7 +174,7 @@ def test_validator_reports_unmet_goal_and_unknown_steps():
     assert not simulate(spec, ops, state, ["fly"]).valid
     assert validate(spec, ops, state,
                     ["pick_place_precise", "notify_turn_sound", "human_turn"]
-                    + ["finish", "settle_hc_0"]).valid
+                    + ["settle_hc_0"]).valid
 
 
 def test_write_files_for_researchers(tmp_path: Path):
