@@ -39,7 +39,13 @@ Modules: comfort (the dynamics and their constants), model (operators, costs, pr
 bounds + pddl (PDDL 2.1 text), simulate (our validator), engines (kairos, ENHSP), dominance,
 replan, prospection (this facade), bench (run_bench), __main__ (plan one state from the CLI).
 
-Additions to contracts.md (all with defaults, nothing removed): PlanningState.human_notified;
+The plan metric is the comfort deficit (README.md): pass Episodic Memory's reward shares
+(`PlanningState(..., motivation_share=(("HC", memory.reward_share("HC", user)), ...))`) so
+what the robot learned changes what it plans; `Plan.cost` is the deficit, `Plan.closing` the
+metric's bookkeeping actions (in `ipc()`, never executed).
+
+Additions to contracts.md (all with defaults, nothing removed): PlanningState.human_notified,
+motivation_share; Plan.closing; Prospection(dominance_rule=) (jitter= removed: no random costs);
 PlanStep.correction / duration_s / pddl_action / motivational_pole; Plan.cost / relaxed / first /
 action_ids() / to_dict() / ipc(); Prospection(threshold=None -> ComfortModel's 5.0, model=,
 dominance_rule=); after_action(correction=); Prospection.needs_replan / below_threshold / domain /
