@@ -135,7 +135,9 @@ class ReportInput:
     ``scales`` maps each reported scale to its (item, reverse-keyed) pairs.
     ``behaviour`` and ``paths`` feed the manipulation check; None when the study recorded none.
     ``design`` names the study's robot design choices the methods paragraph states
-    (``pole_rule``: weighted|catalogue, ``memory_persistence``: participant|session); empty
+    (``pole_rule``: weighted|catalogue, ``memory_persistence``: participant|session,
+    ``self_correction``: at_end|now|human, ``dominance_rule``: sum|sum_robot_ties|either_pole|
+    human_first); empty
     when unknown (an export folder from before they were recorded).
     """
 

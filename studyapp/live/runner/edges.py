@@ -59,7 +59,8 @@ def start_payload(*, session: Session, personality: Personality, verbal: bool, p
                   resumed: bool, embodiment: str, memory_from: int | None = None,
                   generator: ParameterGenerator | None = None) -> dict[str, Any]:
     """The ``start`` event every game records first (live or pilot): what the robot is and begins with,
-    and the study's design choices that shape it (pole rule, memory carried over from which session)."""
+    and the study's design choices that shape it (pole rule, memory carried over from which session, when the
+    robot corrects its own mistakes, who starts)."""
     study = session.participant.study
     return {
         "generator": generator_label(generator or shared_generator()),
@@ -68,7 +69,7 @@ def start_payload(*, session: Session, personality: Personality, verbal: bool, p
         "attempt": session.attempt, "language": study.language,
         "threshold": float(prospection.model.threshold), "comfort": comfort.to_dict(), "resumed": resumed,
         "embodiment": embodiment, "pole_rule": study.pole_rule, "memory_persistence": study.memory_persistence,
-        "memory_from": memory_from,
+        "memory_from": memory_from, "self_correction": study.self_correction, "dominance_rule": study.dominance_rule,
     }
 
 
