@@ -90,11 +90,21 @@ def verify() -> dict[str, Any]:
 
 @dataclass
 class LoadResult:
-    """Latencies (ms) of every page and autosave request, and what went wrong."""
+    """Latencies (ms) of each kind of request, one bucket each, and what went wrong.
+
+    ``page_ms`` is the questionnaire page's GET alone; ``submit_ms`` the submit POST alone (its
+    redirect answer); ``entry_ms`` the secret link's redirect; ``other_ms`` pages after the last
+    submit (thanks, the next session). ``combined_ms`` is the earlier single "page" figure, kept for
+    comparison: link plus first page, and each submit plus the page it redirected to.
+    """
 
     page_ms: list[float] = field(default_factory=list)
     answer_ms: list[float] = field(default_factory=list)
     trivial_ms: list[float] = field(default_factory=list)
+    submit_ms: list[float] = field(default_factory=list)
+    entry_ms: list[float] = field(default_factory=list)
+    other_ms: list[float] = field(default_factory=list)
+    combined_ms: list[float] = field(default_factory=list)
     errors: list[str] = field(default_factory=list)
     finished: int = 0
 
@@ -111,7 +121,11 @@ class LoadResult:
             "page_median_ms": round(statistics.median(self.page_ms), 1) if self.page_ms else 0.0,
             "answer_p95_ms": round(self.p95(self.answer_ms), 1),
             "trivial_p95_ms": round(self.p95(self.trivial_ms), 1),
-            "requests": float(len(self.page_ms) + len(self.answer_ms) + len(self.trivial_ms)),
+            "submit_p95_ms": round(self.p95(self.submit_ms), 1),
+            "entry_p95_ms": round(self.p95(self.entry_ms), 1),
+            "combined_page_p95_ms": round(self.p95(self.combined_ms), 1),
+            "requests": float(sum(map(len, (self.page_ms, self.answer_ms, self.trivial_ms, self.submit_ms,
+                                            self.entry_ms, self.other_ms)))),
             "errors": float(len(self.errors)),
             "finished": float(self.finished),
         }
@@ -121,6 +135,19 @@ async def _timed(result: LoadResult, bucket: list[float], coro: Any) -> httpx.Re
     t0 = time.perf_counter()
     resp = await coro
     bucket.append((time.perf_counter() - t0) * 1000)
+    return resp
+
+
+async def follow(client: httpx.AsyncClient, result: LoadResult, redirect: httpx.Response) -> httpx.Response:
+    """GET where a (not followed) redirect points, timed as a questionnaire page when it is one (and
+    into ``combined_ms`` together with the redirect itself, the earlier figure's definition)."""
+    if not redirect.is_redirect:
+        return redirect
+    t0 = time.perf_counter()
+    resp = await client.get(redirect.headers["location"])
+    ms = (time.perf_counter() - t0) * 1000
+    (result.page_ms if INSTRUMENT_RE.search(resp.text) else result.other_ms).append(ms)
+    result.combined_ms.append(ms + redirect.elapsed.total_seconds() * 1000)
     return resp
 
 
@@ -151,7 +178,8 @@ async def answer_pages(client: httpx.AsyncClient, token: str, resp: httpx.Respon
                 result.errors.append(f"{who} autosave {item}: {saved.status_code}")
             form[f"item_{item}"] = str(value)
         page_url = str(resp.url)
-        resp = await _timed(result, result.page_ms, client.post(page_url, data=form))
+        submitted = await _timed(result, result.submit_ms, client.post(page_url, data=form, follow_redirects=False))
+        resp = await follow(client, result, submitted)
         if resp.status_code != 200 or str(resp.url) == page_url:
             result.errors.append(f"{who} submit refused on {page_url}: {resp.status_code}")
             return
@@ -187,7 +215,8 @@ async def participant_flow(base_url: str, token: str, rng: random.Random, result
         done = asyncio.Event()
         pinger = asyncio.create_task(ping_meanwhile(client, result, ping_rng, think_s, done)) if ping else None
         try:
-            resp = await _timed(result, result.page_ms, client.get(f"/p/{token}/"))
+            link = await _timed(result, result.entry_ms, client.get(f"/p/{token}/", follow_redirects=False))
+            resp = await follow(client, result, link)
             await answer_pages(client, token, resp, result, choose, rng, think_s)
         finally:
             done.set()

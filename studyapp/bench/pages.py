@@ -17,6 +17,7 @@ import socket
 import subprocess
 import sys
 import tempfile
+import time
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
@@ -64,23 +65,47 @@ def private_stack(*prepare: str) -> Iterator[tuple[str, object, Callable[..., ob
                 stack.stop()
 
 
+def _server_cpu_s() -> float:
+    """CPU seconds used so far by the web server processes this process started (the daphnes)."""
+    import psutil
+
+    total = 0.0
+    for child in psutil.Process().children(recursive=True):
+        with contextlib.suppress(psutil.Error):
+            if "studyapp.infra.web" in " ".join(child.cmdline()):
+                times = child.cpu_times()
+                total += times.user + times.system
+    return total
+
+
 def measure(users: int) -> dict[str, float]:
-    """``users`` participants at once on a fresh private stack: the p95s (ms) and the errors."""
+    """``users`` participants at once on a fresh private stack: the p95s (ms), the errors, and the CPU
+    seconds the load generator (this process) and the server used meanwhile, so a client starving
+    the server on a small machine shows in the figures."""
     from studyapp.bench.load import run_users
 
     with private_stack("studyapp.bench.load", "prepare", str(users)) as (base, tokens, _):
-        return asyncio.run(run_users(base, tokens, ping=True)).summary()
+        server0, client0, wall0 = _server_cpu_s(), time.process_time(), time.perf_counter()
+        summary = asyncio.run(run_users(base, tokens, ping=True)).summary()
+        return {**summary, "wall_s": round(time.perf_counter() - wall0, 1),
+                "client_cpu_s": round(time.process_time() - client0, 1),
+                "server_cpu_s": round(_server_cpu_s() - server0, 1)}
 
 
 def figures(summary: dict[str, float], label: str) -> dict[str, float]:
-    """One run's keys: p95s (ms), and the page and autosave p95 over the trivial view's."""
+    """One run's keys: p95s (ms), each over the trivial view's, and where the CPU went."""
     floor = max(summary["trivial_p95_ms"], 1e-3)
-    return {f"page_p95_ms_{label}_users": summary["page_p95_ms"],
+    keys = {f"page_p95_ms_{label}_users": summary["page_p95_ms"],
+            f"submit_p95_ms_{label}_users": summary["submit_p95_ms"],
             f"autosave_p95_ms_{label}_users": summary["answer_p95_ms"],
             f"trivial_p95_ms_{label}_users": summary["trivial_p95_ms"],
             f"page_p95_ratio_{label}_users": round(summary["page_p95_ms"] / floor, 2),
+            f"submit_p95_ratio_{label}_users": round(summary["submit_p95_ms"] / floor, 2),
             f"autosave_p95_ratio_{label}_users": round(summary["answer_p95_ms"] / floor, 2),
             f"page_errors_{label}_users": summary["errors"]}
+    for name in ("combined_page_p95_ms", "entry_p95_ms", "requests", "wall_s", "client_cpu_s", "server_cpu_s"):
+        keys[f"{name}_{label}_users"] = summary[name]
+    return keys
 
 
 def run_bench(quick: bool = False) -> dict[str, float]:
