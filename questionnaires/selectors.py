@@ -14,10 +14,21 @@ from django.db.models import Model
 from questionnaires.instruments import DEFAULT_INSTRUMENTS, Instrument, get_instrument
 from questionnaires.models import Answer, ItemTextOverride, PageView, Response, StudyInstrument
 
+#: where ``study_instruments`` keeps its answer on the study row it was given (one request's rows)
+INSTRUMENTS_MEMO = "_questionnaires_instruments"
+
 
 def study_instruments(*, study: Model) -> tuple[str, ...]:
-    """The instruments asked after each session, in order (the paper's pair unless the study chose)."""
+    """The instruments asked after each session, in order (the paper's pair unless the study chose).
+
+    Remembered on the study instance: one page asks this up to four times of the same row (where the
+    participant is, the page, its number), and each ask was a query. A fresh row reads it again;
+    ``study_instruments_set`` forgets it on the row it changes."""
+    memo = study.__dict__.get(INSTRUMENTS_MEMO)
+    if memo is not None:
+        return memo
     chosen = tuple(StudyInstrument.objects.filter(study=study).values_list("instrument", flat=True))
+    study.__dict__[INSTRUMENTS_MEMO] = chosen or DEFAULT_INSTRUMENTS
     return chosen or DEFAULT_INSTRUMENTS
 
 

@@ -79,6 +79,12 @@ def _locked_session(session: Model) -> Model:
     return sessions.select_for_update(of=("self",)).select_related("participant__study").get(pk=session.pk)
 
 
+def _locked_response(session: Model, instrument: str) -> Response | None:
+    """The response row, read once and locked (on SQLite the transaction's BEGIN IMMEDIATE already
+    holds the write lock, so a second read of the same row only cost a query)."""
+    return Response.objects.select_for_update().filter(session=session, instrument=instrument).first()
+
+
 def _check_owner(participant: Model, session: Model) -> None:
     if session.participant_id != participant.pk:
         raise QuestionnaireError(errors.WRONG_SESSION)
@@ -184,14 +190,14 @@ def answers_save(
     _check_owner(participant, session)
     inst = _instrument_for(session, instrument)
     parsed = _validated(inst, answers)
-    response = selectors.response_get(session=session, instrument=instrument)
+    response = _locked_response(session, instrument)
     if response is not None and response.status == Response.Status.SUBMITTED:
         raise QuestionnaireError(errors.ALREADY_SUBMITTED)
     if not host().questionnaire_open(session):
         raise QuestionnaireError(errors.QUESTIONNAIRE_CLOSED)
     if response is None:
         response = response_open(participant=participant, session=session, instrument=instrument)
-    response = Response.objects.select_for_update().get(pk=response.pk)
+        response = Response.objects.select_for_update().get(pk=response.pk)
     now = timezone.now()
     existing = selectors.answers_by_item(response=response)
     saved = []
@@ -239,13 +245,34 @@ def response_submit(
     is missing must not lose the answers that were given. A second submit (double click, second
     tab, retry) returns the first result with ``created=False`` and changes nothing.
     """
-    if answers and not _is_submitted(session, instrument):
+    current = selectors.response_get(session=session, instrument=instrument) if answers else None
+    submitted = current is not None and current.status == Response.Status.SUBMITTED
+    if answers and not submitted and not _all_autosaved(current, instrument, answers):
         try:
             answers_save(participant=participant, session=session, instrument=instrument, answers=answers)
         except QuestionnaireError:
             if not _is_submitted(session, instrument):
                 raise  # a real refusal; if a racing request submitted meanwhile, answer like a double submit
     return _finalize(participant=participant, session=session, instrument=instrument, page_view_id=page_view_id)
+
+
+def _all_autosaved(response: Response | None, instrument: str, answers: Sequence[AnswerInput]) -> bool:
+    """Whether the submitted form only re-sends the drafts already stored (the usual submit, after
+    every click was autosaved): then the drafts' write transaction would write nothing, and is
+    skipped. Read-only; anything else (a change, a new or bad answer) goes through ``answers_save``."""
+    if response is None:
+        return False
+    try:
+        parsed = _validated(get_instrument(instrument), answers)
+    except (QuestionnaireError, InstrumentError):
+        return False  # answers_save gives the participant the message
+    stored = selectors.answers_by_item(response=response)
+    for item, value, _ms in parsed:
+        answer = stored.get(item.id)
+        expected = (None, value) if item.kind == "text" else (value, "")
+        if answer is None or (answer.value, answer.text) != expected:
+            return False
+    return True
 
 
 def _is_submitted(session: Model, instrument: str) -> bool:
@@ -259,9 +286,8 @@ def _finalize(*, participant: Model, session: Model, instrument: str, page_view_
     session = _locked_session(session)
     _check_owner(participant, session)
     inst = _instrument_for(session, instrument)
-    response = selectors.response_get(session=session, instrument=instrument)
+    response = _locked_response(session, instrument)
     if response is not None:
-        response = Response.objects.select_for_update().get(pk=response.pk)
         if response.status == Response.Status.SUBMITTED:
             return SubmitResult(response=response, created=False, session_completed=False)
     if not host().questionnaire_open(session):
@@ -282,7 +308,7 @@ def _finalize(*, participant: Model, session: Model, instrument: str, page_view_
         latest = PageView.objects.filter(
             participant=participant, page=f"questionnaire:{instrument}", session=session, left_at__isnull=True
         ).order_by("-shown_at", "-id").first()
-        page_view = page_left(participant=participant, view_id=latest.pk) if latest else None
+        page_view = _page_close(latest) if latest else None
     item_ms = sum(a.ms_on_item for a in answers.values())
     study = session.participant.study
     median_ms, n = selectors.study_median_duration_ms(study=study, instrument=instrument, exclude=response)
@@ -329,6 +355,7 @@ def study_instruments_set(*, study: Model, names: Iterable[str], actor: Any = No
         raise QuestionnaireError(str(exc)) from exc
     if REQUIRED_INSTRUMENT not in ordered:
         raise QuestionnaireError(errors.BFI_REQUIRED)
+    study.__dict__.pop(selectors.INSTRUMENTS_MEMO, None)
     StudyInstrument.objects.filter(study=study).delete()
     StudyInstrument.objects.bulk_create(
         StudyInstrument(study=study, instrument=name, order=i) for i, name in enumerate(ordered))
@@ -422,8 +449,10 @@ def page_left(*, participant: Model, view_id: object) -> PageView | None:
     except ValueError:
         return None
     view = PageView.objects.filter(pk=pk, participant=participant, left_at__isnull=True).first()
-    if view is None:
-        return None
+    return None if view is None else _page_close(view)
+
+
+def _page_close(view: PageView) -> PageView:
     view.left_at = timezone.now()
     view.ms = int((view.left_at - view.shown_at).total_seconds() * 1000)
     view.save(update_fields=["left_at", "ms"])

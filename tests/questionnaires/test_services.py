@@ -312,3 +312,52 @@ def test_submitted_answers_reach_the_report_layout(study, enroll, researcher):
     long = list(responses_long_rows(study, everything))
     assert [x["position"] for x in long if x["instrument"] == "bfi10"] == list(range(1, 12))
     assert {x["item"] for x in long} == set(bfi_values())  # the open answer lives in scores_wide.open_text
+
+
+def _autosave_all(p, session, values: dict) -> None:
+    services.answers_save(participant=p, session=session, instrument="bfi10", answers=inputs(values))
+
+
+def test_a_submit_resending_the_autosaved_drafts_submits_them_unchanged(study, enroll):
+    p = enroll(study)
+    s = p.sessions.get(index=1)
+    values = bfi_values(bfi10_1=1)
+    _autosave_all(p, s, values)
+    before = {a.item_id: (a.value, a.changes, a.ms_on_item) for a in Answer.objects.all()}
+    res = services.response_submit(participant=p, session=s, instrument="bfi10",
+                                   answers=[AnswerInput(k, str(v)) for k, v in values.items()])
+    assert res.created and res.response.status == "submitted"
+    assert {a.item_id: (a.value, a.changes, a.ms_on_item) for a in Answer.objects.all()} == before
+
+
+def test_a_submit_changing_an_autosaved_answer_stores_the_change(study, enroll):
+    p = enroll(study)
+    s = p.sessions.get(index=1)
+    _autosave_all(p, s, bfi_values(bfi10_1=1))
+    res = services.response_submit(participant=p, session=s, instrument="bfi10",
+                                   answers=inputs(bfi_values(bfi10_1=4)))
+    changed = Answer.objects.get(item_id="bfi10_1")
+    assert res.created and (changed.value, changed.changes) == (4, 2)
+    assert res.response.scores == services.scoring.scale_scores(
+        selectors.get_instrument("bfi10"), {a.item_id: a.value for a in Answer.objects.all()})
+
+
+def test_a_submit_with_a_bad_value_after_autosave_is_refused_and_writes_nothing(study, enroll):
+    p = enroll(study)
+    s = p.sessions.get(index=1)
+    _autosave_all(p, s, bfi_values())
+    with pytest.raises(QuestionnaireError):
+        services.response_submit(participant=p, session=s, instrument="bfi10",
+                                 answers=inputs(bfi_values(bfi10_2=9)))
+    assert Response.objects.get().status == "draft" and Answer.objects.get(item_id="bfi10_2").changes == 1
+
+
+def test_the_study_instruments_are_read_once_per_row_and_forgotten_when_set(make_study, django_assert_num_queries):
+    study = make_study(slug="memo")
+    study = type(study).objects.get(pk=study.pk)
+    with django_assert_num_queries(1):
+        first = selectors.study_instruments(study=study)
+        assert selectors.study_instruments(study=study) == first
+    assert "godspeed" not in first
+    services.study_instruments_set(study=study, names=["bfi10", "godspeed", "open_impression"])
+    assert "godspeed" in selectors.study_instruments(study=study)

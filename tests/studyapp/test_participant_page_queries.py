@@ -13,7 +13,7 @@ from django.test.utils import CaptureQueriesContext
 
 from studyapp.bench.load import INSTRUMENT_RE, ITEM_RE, SESSION_RE, prepare
 
-PAGE_QUERIES, AUTOSAVE_QUERIES, SUBMIT_QUERIES = 9, 10, 34
+PAGE_QUERIES, AUTOSAVE_QUERIES, SUBMIT_QUERIES = 7, 9, 24
 
 
 def write_lock_takings(sql: list[str]) -> int:
@@ -66,5 +66,5 @@ def test_a_reopened_questionnaire_page_and_an_autosave_take_the_write_lock_once(
     assert client.post(f"/p/{token}/answer/", data=body(items[1:]), content_type="application/json").status_code == 200
     form = {"action": "submit", **{f"item_{item}": str(v) for item, v in values.items()}}
     status, queries, takings = _measure(client, lambda: client.post(url, data=form))
-    assert status == 302 and takings <= 2, "the drafts' transaction, then the submit's"
+    assert status == 302 and takings == 1, "drafts already autosaved: only the submit takes the write lock"
     assert queries <= SUBMIT_QUERIES, f"{queries} queries to submit answers already autosaved"
