@@ -102,6 +102,22 @@ def response_open(*, participant: Model, session: Model, instrument: str) -> Res
     return _response_create(session=session, instrument=instrument, inst=inst)
 
 
+def response_show(*, participant: Model, session: Model, instrument: str) -> tuple[Response, PageView]:
+    """The questionnaire page being shown: its response (``response_open``) and its page view.
+
+    The first showing creates both in one transaction, so it takes the database's write lock once
+    rather than twice; a reopening only reads the response and writes the page view."""
+    _check_owner(participant, session)
+    inst = _instrument_for(session, instrument)
+    page = f"questionnaire:{instrument}"
+    response = selectors.response_get(session=session, instrument=instrument)
+    if response is not None:
+        return response, page_shown(participant=participant, page=page, session=session)
+    with transaction.atomic():
+        response = _response_create(session=session, instrument=instrument, inst=inst)
+        return response, page_shown(participant=participant, page=page, session=session)
+
+
 @transaction.atomic
 def _response_create(*, session: Model, instrument: str, inst: Instrument) -> Response:
     existing = selectors.response_get(session=session, instrument=instrument)  # again, under the write lock

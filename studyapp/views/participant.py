@@ -228,8 +228,7 @@ def questionnaire(request: HttpRequest, participant: Participant, index: int, in
                 status=400,
             )
         return redirect(request.path)
-    response = q_services.response_open(participant=participant, session=session, instrument=instrument)
-    view = q_services.page_shown(participant=participant, page=f"questionnaire:{instrument}", session=session)
+    response, view = q_services.response_show(participant=participant, session=session, instrument=instrument)
     return render(request, "questionnaires/questionnaire.html",
                   _questionnaire_context(participant, position, response, view.pk))
 

@@ -13,7 +13,7 @@ from django.test.utils import CaptureQueriesContext
 
 from studyapp.bench.load import INSTRUMENT_RE, ITEM_RE, SESSION_RE, prepare
 
-PAGE_QUERIES, AUTOSAVE_QUERIES, SUBMIT_QUERIES = 7, 9, 24
+PAGE_QUERIES, AUTOSAVE_QUERIES, SUBMIT_QUERIES, FIRST_PAGE_QUERIES = 7, 9, 24, 16
 
 
 def write_lock_takings(sql: list[str]) -> int:
@@ -68,3 +68,14 @@ def test_a_reopened_questionnaire_page_and_an_autosave_take_the_write_lock_once(
     status, queries, takings = _measure(client, lambda: client.post(url, data=form))
     assert status == 302 and takings == 1, "drafts already autosaved: only the submit takes the write lock"
     assert queries <= SUBMIT_QUERIES, f"{queries} queries to submit answers already autosaved"
+
+
+@pytest.mark.django_db(transaction=True)
+def test_a_first_opened_questionnaire_page_takes_the_write_lock_once():
+    """Creating the response (its stored order and wording) and the page view share one transaction."""
+    token = prepare(1)[0]
+    client = Client()
+    url = client.get(f"/p/{token}/")["Location"]
+    status, queries, takings = _measure(client, lambda: client.get(url))
+    assert status == 200 and takings == 1
+    assert queries <= FIRST_PAGE_QUERIES, f"{queries} queries for the questionnaire page opened the first time"
