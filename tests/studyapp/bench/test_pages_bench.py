@@ -11,8 +11,13 @@ def test_pages_part_is_registered():
 
 
 def test_ratios_divide_by_the_trivial_view_of_the_same_run():
-    out = figures({"page_p95_ms": 90.0, "answer_p95_ms": 30.0, "trivial_p95_ms": 30.0, "errors": 0.0}, "50")
+    summary = {"page_p95_ms": 90.0, "answer_p95_ms": 30.0, "trivial_p95_ms": 30.0, "submit_p95_ms": 60.0,
+               "errors": 0.0, "combined_page_p95_ms": 150.0, "entry_p95_ms": 20.0, "requests": 40.0,
+               "wall_s": 22.6, "client_cpu_s": 4.4, "server_cpu_s": 18.0}
+    out = figures(summary, "50")
     assert out["page_p95_ratio_50_users"] == 3.0 and out["autosave_p95_ratio_50_users"] == 1.0
+    assert out["submit_p95_ratio_50_users"] == 2.0 and out["combined_page_p95_ms_50_users"] == 150.0
+    assert out["client_cpu_s_50_users"] == 4.4 and out["server_cpu_s_50_users"] == 18.0
     assert out["trivial_p95_ms_50_users"] == 30.0 and out["page_errors_50_users"] == 0.0
 
 
