@@ -86,6 +86,7 @@ class Cell:
     allowed: frozenset[str]
     data: Callable[[World], dict[str, Any]] = lambda w: {}
     runs_job: bool = False  # the job really runs (Celery eager) when the role may start it
+    model_ready: bool = False  # the generator counts as trained, so a retry queues no training
 
 
 def _study(w: World) -> list[Any]:
@@ -132,6 +133,8 @@ MATRIX: list[Cell] = [
     Cell("code_assign", "post", _study, RESEARCHERS, lambda w: {"session": w.session_id, "code": "unused"}),
     Cell("code_unassign", "post", _study, RESEARCHERS, lambda w: {"session": w.session_id, "code": "slow"}),
     Cell("audit_log", "get", _study, RESEARCHERS),
+    Cell("generator_status", "get", lambda w: [], EVERYONE),
+    Cell("generator_retry", "post", lambda w: [], RESEARCHERS, model_ready=True),
 ]
 
 
@@ -150,9 +153,11 @@ def test_every_dashboard_url_has_its_row():
 
 @pytest.mark.parametrize("role", [R, W, OBS])
 @pytest.mark.parametrize("cell", MATRIX, ids=lambda c: f"{c.method}:{c.name}")
-def test_cell(client, make_user, world, settings, request, role, cell):
+def test_cell(client, make_user, world, settings, request, monkeypatch, role, cell):
     if cell.runs_job and role in cell.allowed:
         request.getfixturevalue("eager")
+    if cell.model_ready:  # the matrix asks who may press retry; training itself: test_generator_views.py
+        monkeypatch.setattr("cognition.generator.store.model_available", lambda model_dir=None: True)
     client.force_login(make_user(f"{role}_user", role))
     url = reverse(f"dashboard:{cell.name}", args=cell.args(world))
     jobs_dir = Path(settings.PERSONALAB_JOBS_DIR)
