@@ -64,6 +64,12 @@ if s.status == 'interrupted':
 out = Session.objects.get(pk={sid}).attempt
 """
 
+ABANDONED = """
+from studyapp.live.abandonment import was_abandoned
+from studyapp.models import Session
+out = was_abandoned(Session.objects.get(pk={sid}))
+"""
+
 FINAL = """
 from collections import Counter
 from questionnaires.models import Answer
@@ -120,9 +126,13 @@ async def _play_to_the_end(soak: Soak, who: dict, fate: str) -> None:
         await play(live, token, stop_after_turns=1)  # the participant closes the tab mid-game
         soak.counts["tab_closes"] += 1
         await _until_interrupted(live, sid)
-        attempt = 2  # they come back: the page's sync resumes the game from the last board
-        soak.counts["returns"] += 1
-        seen = await play_reconnecting(live, token, start=False, attempt=attempt, timeout=GAME_TIMEOUT_S)
+        if await asyncio.to_thread(live.py, ABANDONED.format(sid=sid)):
+            soak.counts["returns"] += 1
+            attempt = 2  # they come back: the page's sync resumes the game from the last board
+            seen = await play_reconnecting(live, token, start=False, attempt=attempt, timeout=GAME_TIMEOUT_S)
+        else:  # another session's worker kill stopped it first: only the experimenter's resume helps
+            soak.counts["closed_then_worker_died"] += 1
+            seen = {"events": [{"payload": {"status": "interrupted"}}]}
     elif fate == "kill":
         seen = await play_reconnecting(live, token, fault_at_turn=2, fault=lambda: soak.kill_worker_of(sid),
                                        timeout=GAME_TIMEOUT_S)
@@ -190,4 +200,6 @@ def test_soak_leaves_nothing_running_and_stores_every_answer_once(faulty):
     assert max(answers.values()) == 1, [a for a, n in answers.items() if n > 1]
     assert set(answers) == set(soak.given)  # every answer given is stored, nothing else
     assert soak.counts["kills"] >= 1 and soak.counts["tab_closes"] >= 1
-    assert counts["interrupted"] >= soak.counts["kills"] + soak.counts["tab_closes"]
+    # every fault interrupts a session; a closed tab whose worker was then killed is one session hit twice
+    hit = soak.counts["kills"] + soak.counts["tab_closes"] - soak.counts["closed_then_worker_died"]
+    assert counts["interrupted"] >= hit, counts
