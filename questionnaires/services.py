@@ -218,9 +218,10 @@ def answers_save(
     existing = selectors.answers_by_item(response=response)
     saved = []
     for item, value, ms in parsed:
-        value_field = {"text": value, "value": None} if item.kind == "text" else {"value": value, "text": ""}
+        stored_value, stored_text = _stored_form(item, value)
+        value_field = {"value": stored_value, "text": stored_text}
         answer = existing.get(item.id)
-        unchanged = answer is not None and (answer.value, answer.text) == (value_field["value"], value_field["text"])
+        unchanged = answer is not None and (answer.value, answer.text) == (stored_value, stored_text)
         if unchanged:  # a submit re-sends what was autosaved: nothing to write, no timing to read
             saved.append(answer)
             continue
@@ -272,6 +273,12 @@ def response_submit(
     return _finalize(participant=participant, session=session, instrument=instrument, page_view_id=page_view_id)
 
 
+def _stored_form(item: Any, value: Any) -> tuple[Any, str]:
+    """(value, text) as an Answer row holds this answer: the one rule both the save and the
+    autosaved check compare with."""
+    return (None, value) if item.kind == "text" else (value, "")
+
+
 def _all_autosaved(response: Response | None, instrument: str, answers: Sequence[AnswerInput]) -> bool:
     """Whether the submitted form only re-sends the drafts already stored (the usual submit, after
     every click was autosaved): then the drafts' write transaction would write nothing, and is
@@ -285,7 +292,7 @@ def _all_autosaved(response: Response | None, instrument: str, answers: Sequence
     stored = selectors.answers_by_item(response=response)
     for item, value, _ms in parsed:
         answer = stored.get(item.id)
-        expected = (None, value) if item.kind == "text" else (value, "")
+        expected = _stored_form(item, value)
         if answer is None or (answer.value, answer.text) != expected:
             return False
     return True

@@ -138,7 +138,7 @@ def score_heldout(
     for (personality, phrase), got in zip(rows, predicted, strict=True):
         hit = _exact(got, targets(personality, phrase.modalities, spec))
         for key in ("all", f"modality:{phrase.modality}", f"lang:{phrase.lang}",
-                    f"split:{phrase.split}", f"{phrase.split}:{phrase.lang}"):
+                    f"split:{phrase.split}"):
             groups[key].append(hit)
         if not hit:
             wrong[phrase.text].append(_describe(got))

@@ -35,7 +35,7 @@ ERR_ENDED = "arrival {who}: the game ended {status!r} instead of reaching the qu
 
 def run_bench(quick: bool = False) -> dict[str, float]:
     """Start the private stack with SLOTS live slots, let 2 × SLOTS participants arrive, stop it."""
-    from studyapp.bench.first_start import free_port
+    from studyapp.bench.pages import free_port
     from studyapp.infra.capacity import WorkerPlan
     from studyapp.infra.stack import Stack
 

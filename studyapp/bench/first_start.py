@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import os
 import signal
-import socket
 import subprocess
 import sys
 import tempfile
@@ -24,18 +23,12 @@ from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from pathlib import Path
 
+from studyapp.bench.pages import free_port
 from studyapp.infra.config import BASE_DIR
 
 FIRST_PAGE_TIMEOUT_S = 300.0
 LOGIN_PATH = "/accounts/login/"
 ERR_NO_PAGE = "runstack served no login page within {timeout:.0f} s; see {log}"
-
-
-def free_port() -> int:
-    """A loopback port nobody listens on right now."""
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 ADMIN_PASSWORD = "first-start-bench"

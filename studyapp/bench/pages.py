@@ -27,7 +27,8 @@ USERS = 50
 MANY_USERS = 200
 
 
-def _free_port() -> int:
+def free_port() -> int:
+    """A loopback port nobody listens on right now."""
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
@@ -58,7 +59,7 @@ def private_stack(*prepare: str) -> Iterator[tuple[str, object, Callable[..., ob
         with var_dir_env(tmp):
             try:
                 stack.start_redis()
-                port = _free_port()
+                port = free_port()
                 stack.start_daphne(port=port)
                 yield f"http://127.0.0.1:{port}", prepared, module
             finally:

@@ -26,12 +26,12 @@ from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
 from cognition.personality import POLES
+from studyapp.data.analysis.schema import MIN_CARRY_M
 from studyapp.models import Session, SessionEvent
 
 PLACEMENTS = frozenset({"pick_place_precise", "pick_place_wrong", "replace_human"})
 VOLUME_CODE = {"low": 1, "mid": 2, "high": 3}
 ABOVE_BLOCK_M = 0.01
-MIN_CARRY_M = 0.02
 
 PATH_MEASURES: tuple[str, ...] = (
     "peak_speed", "mean_speed", "pre_grasp_height", "post_grasp_height", "straightness",

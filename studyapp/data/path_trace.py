@@ -11,11 +11,8 @@ from __future__ import annotations
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from typing import Any
 
+from studyapp.data.analysis.schema import APPROACH_SAMPLES, CARRY_SAMPLES
 from studyapp.data.behaviour import PLACEMENTS
-
-APPROACH_SAMPLES = 16
-CARRY_SAMPLES = 24
-PHASES: tuple[str, ...] = ("approach", "carry")
 
 Point = tuple[float, float, float]
 TraceRow = tuple[str, float, float, float, float]  # phase, progress 0..1, x, y, z

@@ -19,7 +19,7 @@ import pandas as pd
 from studyapp.data.analysis import stats
 from studyapp.data.analysis.poles import TRAIT_SCORE, TRAITS, low_high, pole_column
 from studyapp.data.analysis.schema import SESSION_KEY, ordered_conditions
-from studyapp.data.analysis.tables import DESCRIPTIVE_COLUMNS
+from studyapp.data.analysis.tables import DESCRIPTIVE_COLUMNS, compare
 
 ALL = "all"  # the condition label of the pooled rows
 ALPHA = 0.05
@@ -76,11 +76,7 @@ def _expected(trait: str, measure: str) -> str:
 def _row(trait: str, measure: str, condition: str, lows: pd.Series, highs: pd.Series) -> dict[str, object]:
     low, high = low_high(trait)
     row: dict[str, object] = {"trait": TRAIT_SCORE[trait], "measure": measure, "condition": condition,
-                              "g1": low, "g2": high}
-    for name, values in (("g1", lows), ("g2", highs)):
-        for key, value in stats.describe(values).items():
-            row[f"{name}_{key}"] = value
-    row.update(stats.mann_whitney(lows, highs))
+                              "g1": low, "g2": high, **compare(lows, highs)}
     row["cohens_d"] = stats.cohens_d(lows, highs)
     row["expected"] = _expected(trait, measure)
     return row

@@ -17,11 +17,10 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from studyapp.data.analysis.poles import TRAIT_SCORE, TRAITS, low_high, pole_column
-from studyapp.data.analysis.schema import SCORE_LABELS, SESSION_KEY
+from studyapp.data.analysis.schema import MIN_CARRY_M, SCORE_LABELS, SESSION_KEY
 
 PATH_FIGURE_NAME = "figure_paths.png"
 SESSIONS_PER_POLE = 4
-MIN_CARRY_M = 0.02  # as the straightness measure: re-centring a block is not a carry
 COLOURS = {"high": "#d62728", "low": "#1f77b4"}
 GRID = np.linspace(0.0, 1.0, 25)
 PLACEMENT_KEY = [*SESSION_KEY, "placement"]

@@ -89,6 +89,11 @@ RESPONSES_LONG_COLUMNS: tuple[str, ...] = (
 )
 CODES_COLUMNS: tuple[str, ...] = ("participant", "session_index", "code", "opposite")
 BEHAVIOUR_COLUMNS: tuple[str, ...] = ("participant", "session_index")
+#: points per phase of a placement in paths.csv (approach: start -> grasp; carry: grasp -> release)
+APPROACH_SAMPLES = 16
+CARRY_SAMPLES = 24
+#: shorter carries are re-centrings, not carries: no straightness, not drawn in the path figure
+MIN_CARRY_M = 0.02
 PATHS_COLUMNS: tuple[str, ...] = (
     "participant", "session_index", "placement", "action", "pole", "phase", "progress", "x", "y", "z",
 )

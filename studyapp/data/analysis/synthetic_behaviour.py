@@ -13,10 +13,10 @@ import pandas as pd
 
 from studyapp.data.analysis.path_figure import PLACEMENT_KEY
 from studyapp.data.analysis.poles import with_poles
-from studyapp.data.analysis.schema import PATHS_COLUMNS, SESSION_KEY
+from studyapp.data.analysis.schema import APPROACH_SAMPLES, CARRY_SAMPLES, PATHS_COLUMNS, SESSION_KEY
 
 PLACEMENTS_PER_SESSION = 8
-APPROACH, CARRY = np.linspace(0, 1, 16), np.linspace(0, 1, 24)
+APPROACH, CARRY = np.linspace(0, 1, APPROACH_SAMPLES), np.linspace(0, 1, CARRY_SAMPLES)
 
 
 def synthetic_behaviour(scores_wide: pd.DataFrame, *, seed: int = 0) -> pd.DataFrame:

@@ -56,7 +56,8 @@ PAIRED_TEST_NOTE = (
 )
 
 
-def _compare(g1: pd.Series, g2: pd.Series) -> Row:
+def compare(g1: pd.Series, g2: pd.Series) -> Row:
+    """Each group described (g1_*, g2_*) and the Mann-Whitney U between them: one row of a contrast."""
     row: Row = {}
     for name, values in (("g1", g1), ("g2", g2)):
         for key, value in stats.describe(values).items():
@@ -109,7 +110,7 @@ def _pole_rows(frame: pd.DataFrame, dependent: str | None) -> list[Row]:
                              "g1": low, "g2": high}
                 if dependent is not None:
                     row["dependent"] = dv
-                row.update(_compare(lows[dv], highs[dv]))
+                row.update(compare(lows[dv], highs[dv]))
                 row.update(_paired(means, dv, low, high))
                 rows.append(row)
     return rows
@@ -139,7 +140,7 @@ def table3_conditions(frame: pd.DataFrame) -> pd.DataFrame:
         g1 = part.loc[part["condition"] == c1, dv]
         g2 = part.loc[part["condition"] == c2, dv]
         row: Row = {"trait": dv, "pole": pole, "g1": c1, "g2": c2}
-        row.update(_compare(g1, g2))
+        row.update(compare(g1, g2))
         rows.append(row)
     return _finish(rows, TABLE3_COLUMNS)
 

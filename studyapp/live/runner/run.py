@@ -158,7 +158,7 @@ def _build(claimed: Session, config: LiveConfig, worker: str, generator: Paramet
         session.personality.as_text), sink=sink, clock=clock, viewer=viewer, inner=inner, embodiment_name=name,
         embodiment=embodiment, camera=camera, edges=edges, controls=controls,
         heartbeat=Heartbeat(session.pk, worker, config.heartbeat_s, lost,
-                            viewer=live_state.viewer(session.pk) if viewer is not None else None),
+                            viewer=(viewer_address().advertise, viewer.port) if viewer and viewer.port else None),
         feeder=FrameFeeder(session.pk, camera) if camera is not None else None)
     embodiment.on_board = run.show_board
     return run
