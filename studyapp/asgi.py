@@ -9,9 +9,10 @@ os.environ.setdefault("DJANGO_SETTINGS_MODULE", "studyapp.settings")
 from channels.auth import AuthMiddlewareStack  # noqa: E402
 from channels.routing import ProtocolTypeRouter, URLRouter  # noqa: E402
 from channels.security.websocket import AllowedHostsOriginValidator  # noqa: E402
-from django.core.asgi import get_asgi_application  # noqa: E402
 
-django_asgi_app = get_asgi_application()
+from studyapp.infra.asgi_handler import get_one_hop_asgi_application  # noqa: E402
+
+django_asgi_app = get_one_hop_asgi_application()
 
 from studyapp.routing import http_routes, websocket_urlpatterns  # noqa: E402
 
