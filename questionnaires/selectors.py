@@ -56,7 +56,10 @@ def instrument_texts(*, study: Model, instrument: Instrument, lang: str) -> dict
 
 def response_get(*, session: Model, instrument: str) -> Response | None:
     """The response to ``instrument`` after ``session``, if it was opened."""
-    return Response.objects.filter(session=session, instrument=instrument).first()
+    try:  # one row by its unique key: get() compiles no ORDER BY
+        return Response.objects.get(session=session, instrument=instrument)
+    except Response.DoesNotExist:
+        return None
 
 
 def submitted_instruments(*, session: Model) -> set[str]:
@@ -70,7 +73,7 @@ def submitted_instruments(*, session: Model) -> set[str]:
 
 def answers_by_item(*, response: Response) -> dict[str, Answer]:
     """The saved answers of a response (drafts included), by item id."""
-    return {a.item_id: a for a in response.answers.all()}
+    return {a.item_id: a for a in response.answers.order_by()}  # a dict: no ORDER BY to compile or run
 
 
 def study_median_duration_ms(

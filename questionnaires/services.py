@@ -30,6 +30,8 @@ SPEED_FRACTION = 0.5
 SPEED_MIN_RESPONSES = 5
 # Client-reported time on an item above this is a stale tab, not attention: it is capped.
 MAX_ITEM_MS = 30 * 60 * 1000
+#: one checked answer: the item, its value as stored (a number or a text), the client's ms (None: unknown)
+ParsedAnswer = tuple[Item, int | str, int | None]
 
 
 @dataclass(frozen=True)
@@ -82,7 +84,10 @@ def _locked_session(session: Model) -> Model:
 def _locked_response(session: Model, instrument: str) -> Response | None:
     """The response row, read once and locked (on SQLite the transaction's BEGIN IMMEDIATE already
     holds the write lock, so a second read of the same row only cost a query)."""
-    return Response.objects.select_for_update().filter(session=session, instrument=instrument).first()
+    try:
+        return Response.objects.select_for_update().get(session=session, instrument=instrument)
+    except Response.DoesNotExist:
+        return None
 
 
 def _check_owner(participant: Model, session: Model) -> None:
@@ -173,7 +178,7 @@ def _parse_ms(raw: object) -> int | None:
     return None
 
 
-def _validated(inst: Instrument, answers: Sequence[AnswerInput]) -> list[tuple[Item, int | str, int | None]]:
+def _validated(inst: Instrument, answers: Sequence[AnswerInput]) -> list[ParsedAnswer]:
     if not answers:
         raise QuestionnaireError(errors.NO_ANSWERS)
     seen: set[str] = set()
@@ -197,42 +202,63 @@ def _server_ms(response: Response, now: datetime) -> int:
     return int(min(max((now - since).total_seconds() * 1000, 0), MAX_ITEM_MS))
 
 
-@transaction.atomic
 def answers_save(
     *, participant: Model, session: Model, instrument: str, answers: Sequence[AnswerInput]
 ) -> list[Answer]:
-    """Save draft answers the moment they are given; all are checked before any is written."""
-    session = _locked_session(session)
+    """Save draft answers the moment they are given; all are checked before any is written.
+
+    What only reads (the instrument, the values, the response) is done before the transaction: on
+    SQLite the write lock is held from BEGIN to COMMIT by one writer at a time, and under load the
+    autosaves' time in it was the participants' wait. Inside, only what the writes depend on is read
+    (the session's and the response's state, these items' drafts), so a submit, a closed session or
+    another tab in between is still seen."""
     _check_owner(participant, session)
     inst = _instrument_for(session, instrument)
     parsed = _validated(inst, answers)
-    response = _locked_response(session, instrument)
+    response = selectors.response_get(session=session, instrument=instrument)
     if response is not None and response.status == Response.Status.SUBMITTED:
         raise QuestionnaireError(errors.ALREADY_SUBMITTED)
+    if response is None:  # answered before the page was shown (no script, another tab): open it now
+        session.refresh_from_db(fields=["status"])
+        response = response_open(participant=participant, session=session, instrument=instrument)
+    return _write_answers(session, response, parsed)
+
+
+def _unchanged(answer: Answer | None, item: Item, value: int | str) -> bool:
+    return answer is not None and (answer.value, answer.text) == _stored_form(item, value)
+
+
+@transaction.atomic
+def _write_answers(session: Model, response: Response, parsed: list[ParsedAnswer]) -> list[Answer]:
+    """The writes of ``answers_save``, under the write lock, after the state they need is read again."""
+    sessions = type(session)._default_manager.select_for_update(of=("self",)).filter(pk=session.pk)
+    session.status = next(iter(sessions.values_list("status", flat=True)), None)
     if not host().questionnaire_open(session):
         raise QuestionnaireError(errors.QUESTIONNAIRE_CLOSED)
-    if response is None:
-        response = response_open(participant=participant, session=session, instrument=instrument)
-        response = Response.objects.select_for_update().get(pk=response.pk)
+    state = Response.objects.select_for_update().filter(pk=response.pk).values_list("status", flat=True)
+    status = next(iter(state), None)
+    if status is None:  # erased meanwhile (the participant withdrew with erasure)
+        raise QuestionnaireError(errors.QUESTIONNAIRE_CLOSED)
+    if status == Response.Status.SUBMITTED:
+        raise QuestionnaireError(errors.ALREADY_SUBMITTED)
     now = timezone.now()
-    existing = selectors.answers_by_item(response=response)
+    ids = [item.id for item, _value, _ms in parsed]
+    existing = {a.item_id: a for a in Answer.objects.filter(response=response, item_id__in=ids).order_by()}
     saved = []
     for item, value, ms in parsed:
         stored_value, stored_text = _stored_form(item, value)
-        value_field = {"value": stored_value, "text": stored_text}
         answer = existing.get(item.id)
-        unchanged = answer is not None and (answer.value, answer.text) == (stored_value, stored_text)
-        if unchanged:  # a submit re-sends what was autosaved: nothing to write, no timing to read
+        if _unchanged(answer, item, value):  # a submit re-sends what was autosaved: nothing to write
             saved.append(answer)
             continue
         spent = ms if ms is not None else _server_ms(response, now)
         if answer is None:
             answer = Answer.objects.create(
                 response=response, item_id=item.id, position=response.order.index(item.id) + 1,
-                answered_at=now, ms_on_item=spent, **value_field,
+                answered_at=now, ms_on_item=spent, value=stored_value, text=stored_text,
             )
         else:
-            answer.value, answer.text = value_field["value"], value_field["text"]
+            answer.value, answer.text = stored_value, stored_text
             answer.answered_at = now
             answer.ms_on_item = min(answer.ms_on_item + spent, MAX_ITEM_MS)
             answer.changes += 1
@@ -290,12 +316,7 @@ def _all_autosaved(response: Response | None, instrument: str, answers: Sequence
     except (QuestionnaireError, InstrumentError):
         return False  # answers_save gives the participant the message
     stored = selectors.answers_by_item(response=response)
-    for item, value, _ms in parsed:
-        answer = stored.get(item.id)
-        expected = _stored_form(item, value)
-        if answer is None or (answer.value, answer.text) != expected:
-            return False
-    return True
+    return all(_unchanged(stored.get(item.id), item, value) for item, value, _ms in parsed)
 
 
 def _is_submitted(session: Model, instrument: str) -> bool:

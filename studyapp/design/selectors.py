@@ -100,7 +100,10 @@ def session_by_id(*, session_id: object) -> Session | None:
         pk = int(str(session_id))
     except ValueError:
         return None
-    return Session.objects.select_related("participant__study").filter(pk=pk).first()
+    try:
+        return Session.objects.select_related("participant__study").get(pk=pk)
+    except (Session.DoesNotExist, OverflowError):  # OverflowError: an id beyond the database's integers
+        return None
 
 
 def schedule_rows(*, study: Study, include_pilot: bool = False) -> Iterator[dict[str, object]]:

@@ -11,4 +11,7 @@ def participant_by_token(*, token: str) -> Participant | None:
     """The participant behind a secret link, or None (tampered, over-long or unknown link)."""
     if not token or len(token) > TOKEN_MAX_LENGTH:
         return None
-    return Participant.objects.select_related("study", "condition").filter(token=token).first()
+    try:  # get(), not first(): a unique key needs no ORDER BY (compiling one was a third of the lookup)
+        return Participant.objects.select_related("study", "condition").get(token=token)
+    except Participant.DoesNotExist:
+        return None

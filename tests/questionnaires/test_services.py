@@ -361,3 +361,47 @@ def test_the_study_instruments_are_read_once_per_row_and_forgotten_when_set(make
     assert "godspeed" not in first
     services.study_instruments_set(study=study, names=["bfi10", "godspeed", "open_impression"])
     assert "godspeed" in selectors.study_instruments(study=study)
+
+
+
+def _read_then(change, study, enroll, monkeypatch):
+    """A participant with one draft, whose next autosave reads its (draft) response, then sees
+    ``change`` happen (another request) before it writes."""
+    p = enroll(study)
+    s = p.sessions.get(index=1)
+    services.answer_save(participant=p, session=s, instrument="bfi10", item_id="bfi10_1", value=3)
+    real_get, pending = selectors.response_get, [change]
+
+    def read_then_change(**kwargs):
+        response = real_get(**kwargs)
+        if pending:
+            pending.pop()(p, s)  # once: the change itself may read the response too
+        return response
+
+    monkeypatch.setattr(selectors, "response_get", read_then_change)
+    return p, s
+
+
+@pytest.mark.parametrize(("change", "message"), [
+    (lambda p, s: submit_bfi(p, p.sessions.get(index=1)), errors.ALREADY_SUBMITTED),
+    (lambda p, s: Session.objects.filter(pk=s.pk).update(status=Session.Status.ABORTED), errors.QUESTIONNAIRE_CLOSED),
+    (lambda p, s: Response.objects.filter(session=s).delete(), errors.QUESTIONNAIRE_CLOSED),
+], ids=["submitted-meanwhile", "session-closed-meanwhile", "erased-meanwhile"])
+def test_what_changes_between_an_autosaves_read_and_its_write_is_seen_under_the_lock(
+        change, message, study, enroll, monkeypatch):
+    p, s = _read_then(change, study, enroll, monkeypatch)
+    with pytest.raises(QuestionnaireError) as err:
+        services.answer_save(participant=p, session=s, instrument="bfi10", item_id="bfi10_1", value=5)
+    assert err.value.message == str(message)
+    assert not Answer.objects.filter(item_id="bfi10_1", value=5).exists()
+
+
+def test_a_draft_written_by_another_tab_meanwhile_is_updated_not_duplicated(study, enroll, monkeypatch):
+    def other_tab(p, s):
+        services.answer_save(participant=p, session=p.sessions.get(index=1), instrument="bfi10",
+                             item_id="bfi10_2", value=1)
+
+    p, s = _read_then(other_tab, study, enroll, monkeypatch)
+    saved = services.answer_save(participant=p, session=s, instrument="bfi10", item_id="bfi10_2", value=4)
+    row = Answer.objects.get(item_id="bfi10_2")
+    assert saved.pk == row.pk and row.value == 4 and row.changes == 2
