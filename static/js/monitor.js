@@ -136,7 +136,7 @@
     const t = tOffset + ev.t; lastT = Math.max(lastT, t);
     logRow(ev);
     switch (ev.kind) {
-      case "start": addComfort(t, p.comfort); break;
+      case "start": addComfort(t, p.comfort); el("m-robot").textContent = ""; break;
       case "action": addComfort(t, p.comfort, p.expected_comfort); break;
       case "perception": addComfort(t, p.comfort); setBoard(p.board); el("m-user").textContent = describe("perception", p); break;
       case "memory": addComfort(t, p.comfort); break;
@@ -163,6 +163,12 @@
       el("m-status").textContent = msg.session.status;
       if ((msg.session.status === "running" || msg.session.status === "paused") && !viewerLoaded) { viewerLoaded = true; el("m-viewer").src = root.dataset.viewerPath; }
     } else if (msg.type === "notice" && msg.kind === "board") setBoard(msg.board);
+    else if (msg.type === "notice" && msg.kind === "robot_getting_ready") {
+      const left = msg.eta_s ? `, about ${Math.max(1, Math.round(msg.eta_s / 60))} min left` : "";
+      el("m-robot").textContent = ` · waiting for the robot's Personality Generator to be trained (${Math.round(100 * (msg.fraction || 0))} %${left}); the game starts by itself`;
+    } else if (msg.type === "notice" && msg.kind === "robot_unavailable") {
+      el("m-robot").textContent = " · the robot's Personality Generator is not available: see the banner above";
+    }
     else if (msg.type === "error") el("m-feedback") && (el("m-feedback").textContent = msg.message);
     else if (msg.type === "ack" && el("m-feedback")) el("m-feedback").textContent = `${msg.what}: done`;
   }, (s) => { el("m-conn").textContent = s; });

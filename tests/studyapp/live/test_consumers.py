@@ -209,3 +209,23 @@ async def test_an_italian_participant_reads_refusals_in_italian(redis, italian, 
     with translation.override("it"):
         assert refused == translation.gettext(live_inputs.MOVE_NOT_RUNNING) != live_inputs.MOVE_NOT_RUNNING
         assert error == translation.gettext(consumers.ERR_BAD_MESSAGE) != consumers.ERR_BAD_MESSAGE
+
+
+async def test_the_monitor_is_told_while_a_session_waits_for_the_robots_model(redis, participant, researcher):
+    """The worker's "robot getting ready" notice (``bus.publish_notice``'s message) reaches the
+    session's monitor with its progress, which the monitor page shows next to the status
+    (static/js/monitor.js)."""
+    from channels.layers import get_channel_layer
+
+    from studyapp.live import bus
+
+    session = await sync_to_async(participant.sessions.get)()
+    await sync_to_async(Session.objects.filter(pk=session.pk).update)(status=Session.Status.RUNNING)
+    comm = WebsocketCommunicator(app(researcher), f"/ws/monitor/{session.pk}/")
+    assert (await comm.connect())[0]
+    await comm.receive_json_from()  # hello
+    await get_channel_layer().group_send(bus.session_group(session.pk), {"type": "session.notice", "notice": {
+        "kind": "robot_getting_ready", "fraction": 0.4, "eta_s": 65.0}})
+    notice = await comm.receive_json_from()
+    assert notice == {"type": "notice", "kind": "robot_getting_ready", "fraction": 0.4, "eta_s": 65.0}
+    await comm.disconnect()
