@@ -200,7 +200,8 @@ async def ping_meanwhile(client: httpx.AsyncClient, result: LoadResult, rng: ran
 
 
 async def participant_flow(base_url: str, token: str, rng: random.Random, result: LoadResult,
-                           think_s: tuple[float, float] = (0.5, 2.0), *, ping: bool = False) -> None:
+                           think_s: tuple[float, float] = (0.5, 2.0), *, ping: bool = False,
+                           arrive_s: float = 5.0) -> None:
     """Open the link, autosave each answer, submit each questionnaire, until the session's pages end;
     with ``ping`` the trivial view is asked meanwhile (its own random stream: the flow is unchanged)."""
 
@@ -210,7 +211,7 @@ async def participant_flow(base_url: str, token: str, rng: random.Random, result
         return "Fine, a robot." if item in TEXT_ITEM_RE.findall(page) else rng.randint(1, 5)
 
     ping_rng = random.Random(token)  # not drawn from rng: the participant's flow stays as without ping
-    await asyncio.sleep(rng.uniform(0, 5.0))  # participants open their links over a few seconds
+    await asyncio.sleep(rng.uniform(0, arrive_s))  # participants open their links over ``arrive_s`` seconds
     async with httpx.AsyncClient(base_url=base_url, follow_redirects=True, timeout=60) as client:
         done = asyncio.Event()
         pinger = asyncio.create_task(ping_meanwhile(client, result, ping_rng, think_s, done)) if ping else None
@@ -225,12 +226,14 @@ async def participant_flow(base_url: str, token: str, rng: random.Random, result
 
 
 async def run_users(base_url: str, tokens: list[str], *, seed: int = 0,
-                    think_s: tuple[float, float] = (0.5, 2.0), ping: bool = False) -> LoadResult:
-    """All participants at once, each reading an item for ``think_s`` seconds before answering
-    (and asking the trivial view meanwhile with ``ping``)."""
+                    think_s: tuple[float, float] = (0.5, 2.0), ping: bool = False,
+                    arrive_s: float = 5.0) -> LoadResult:
+    """All participants at once (opening their links within ``arrive_s`` seconds), each reading an
+    item for ``think_s`` seconds before answering (and asking the trivial view meanwhile with ``ping``)."""
     result = LoadResult()
     rng = random.Random(seed)
-    await asyncio.gather(*(participant_flow(base_url, t, random.Random(rng.random()), result, think_s, ping=ping)
+    await asyncio.gather(*(participant_flow(base_url, t, random.Random(rng.random()), result, think_s, ping=ping,
+                                            arrive_s=arrive_s)
                            for t in tokens))
     return result
 

@@ -1,5 +1,12 @@
 """``bench`` part ``pages``: p95 page latency with 50 and with 200 participants answering at once.
 
+Two paces. The stress pace (the ``_50_users`` and ``_200_users`` keys, as measured since the issue was
+filed): every participant opens their link within 5 s and answers an item every 0.5–2 s, a BFI-10
+in about 12 s. The human pace (``_200_users_human_pace``): 2–6 s an item (a BFI-10 in about 40 s;
+its authors designed it to take under a minute), the 200 arriving at their questionnaire within 30
+s, as participants whose games end at different times would, still far denser than a study's steady
+state.
+
 Each participant also asks the trivial view (``/``: a Django redirect that reads nothing) while
 answering, so ``page_p95_ratio_50_users`` compares the questionnaire page with the server's own
 floor measured in the same run under the same load; ``write_lock`` measures the database's share.
@@ -25,6 +32,11 @@ from studyapp.infra.config import BASE_DIR, var_dir_env
 
 USERS = 50
 MANY_USERS = 200
+#: (seconds an item takes to read and answer, seconds within which the participants arrive)
+STRESS_PACE = ((0.5, 2.0), 5.0)
+HUMAN_PACE = ((2.0, 6.0), 30.0)
+#: the human pace four times faster: a quick run's smoke test of that run, not its figure
+QUICK_HUMAN_PACE = ((0.5, 1.5), 7.5)
 
 
 def free_port() -> int:
@@ -79,40 +91,45 @@ def _server_cpu_s() -> float:
     return total
 
 
-def measure(users: int) -> dict[str, float]:
-    """``users`` participants at once on a fresh private stack: the p95s (ms), the errors, and the CPU
-    seconds the load generator (this process) and the server used meanwhile, so a client starving
-    the server on a small machine shows in the figures."""
+def measure(users: int, pace: tuple[tuple[float, float], float] = STRESS_PACE) -> dict[str, float]:
+    """``users`` participants at once on a fresh private stack, at ``pace``: the p95s (ms), the
+    errors, and the CPU seconds the load generator (this process) and the server used meanwhile, so
+    a client starving the server on a small machine shows in the figures."""
     from studyapp.bench.load import run_users
 
+    think_s, arrive_s = pace
     with private_stack("studyapp.bench.load", "prepare", str(users)) as (base, tokens, _):
         server0, client0, wall0 = _server_cpu_s(), time.process_time(), time.perf_counter()
-        summary = asyncio.run(run_users(base, tokens, ping=True)).summary()
+        summary = asyncio.run(run_users(base, tokens, ping=True, think_s=think_s, arrive_s=arrive_s)).summary()
         return {**summary, "wall_s": round(time.perf_counter() - wall0, 1),
                 "client_cpu_s": round(time.process_time() - client0, 1),
                 "server_cpu_s": round(_server_cpu_s() - server0, 1)}
 
 
 def figures(summary: dict[str, float], label: str) -> dict[str, float]:
-    """One run's keys: p95s (ms), each over the trivial view's, and where the CPU went."""
+    """One run's keys (``label``: which run, e.g. ``50_users``): p95s (ms), each over the trivial
+    view's, and where the CPU went."""
     floor = max(summary["trivial_p95_ms"], 1e-3)
-    keys = {f"page_p95_ms_{label}_users": summary["page_p95_ms"],
-            f"submit_p95_ms_{label}_users": summary["submit_p95_ms"],
-            f"autosave_p95_ms_{label}_users": summary["answer_p95_ms"],
-            f"trivial_p95_ms_{label}_users": summary["trivial_p95_ms"],
-            f"page_p95_ratio_{label}_users": round(summary["page_p95_ms"] / floor, 2),
-            f"submit_p95_ratio_{label}_users": round(summary["submit_p95_ms"] / floor, 2),
-            f"autosave_p95_ratio_{label}_users": round(summary["answer_p95_ms"] / floor, 2),
-            f"page_errors_{label}_users": summary["errors"]}
+    keys = {f"page_p95_ms_{label}": summary["page_p95_ms"],
+            f"submit_p95_ms_{label}": summary["submit_p95_ms"],
+            f"autosave_p95_ms_{label}": summary["answer_p95_ms"],
+            f"trivial_p95_ms_{label}": summary["trivial_p95_ms"],
+            f"page_p95_ratio_{label}": round(summary["page_p95_ms"] / floor, 2),
+            f"submit_p95_ratio_{label}": round(summary["submit_p95_ms"] / floor, 2),
+            f"autosave_p95_ratio_{label}": round(summary["answer_p95_ms"] / floor, 2),
+            f"page_errors_{label}": summary["errors"]}
     for name in ("combined_page_p95_ms", "entry_p95_ms", "requests", "wall_s", "client_cpu_s", "server_cpu_s"):
-        keys[f"{name}_{label}_users"] = summary[name]
+        keys[f"{name}_{label}"] = summary[name]
     return keys
 
 
 def run_bench(quick: bool = False) -> dict[str, float]:
-    """50 participants, then 200 (10 and 20 when quick; the keys keep their names)."""
+    """50 participants, then 200, at the stress pace; 200 at the human pace (10, 20 and 20 when
+    quick, the human pace sped up; the keys keep their names)."""
     from studyapp.bench import write_lock
 
     few, many = (10, 20) if quick else (USERS, MANY_USERS)
-    return {**figures(measure(few), "50"), **figures(measure(many), "200"),
+    human = QUICK_HUMAN_PACE if quick else HUMAN_PACE
+    return {**figures(measure(few), "50_users"), **figures(measure(many), "200_users"),
+            **figures(measure(many, human), "200_users_human_pace"),
             **write_lock.measure(txns=5 if quick else 20)}
