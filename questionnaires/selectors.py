@@ -27,7 +27,9 @@ def study_instruments(*, study: Model) -> tuple[str, ...]:
     memo = study.__dict__.get(INSTRUMENTS_MEMO)
     if memo is not None:
         return memo
-    chosen = tuple(StudyInstrument.objects.filter(study=study).values_list("instrument", flat=True))
+    # one study: its own order, without the default ordering's join to the study table
+    chosen = tuple(StudyInstrument.objects.filter(study=study).order_by("order", "id")
+                   .values_list("instrument", flat=True))
     study.__dict__[INSTRUMENTS_MEMO] = chosen or DEFAULT_INSTRUMENTS
     return chosen or DEFAULT_INSTRUMENTS
 
@@ -65,9 +67,9 @@ def response_get(*, session: Model, instrument: str) -> Response | None:
 def submitted_instruments(*, session: Model) -> set[str]:
     """Which instruments of this session are submitted."""
     return set(
-        Response.objects.filter(session=session, status=Response.Status.SUBMITTED).values_list(
+        Response.objects.filter(session=session, status=Response.Status.SUBMITTED).order_by().values_list(
             "instrument", flat=True
-        )
+        )  # a set: order_by() drops the default ordering's joins up to the study
     )
 
 
@@ -86,7 +88,7 @@ def study_median_duration_ms(
     )
     if exclude is not None:
         qs = qs.exclude(pk=exclude.pk)
-    durations = list(qs.values_list("duration_ms", flat=True))
+    durations = list(qs.order_by().values_list("duration_ms", flat=True))  # a median: no ORDER BY
     return (float(median(durations)) if durations else None), len(durations)
 
 

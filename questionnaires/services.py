@@ -231,11 +231,13 @@ def _unchanged(answer: Answer | None, item: Item, value: int | str) -> bool:
 @transaction.atomic
 def _write_answers(session: Model, response: Response, parsed: list[ParsedAnswer]) -> list[Answer]:
     """The writes of ``answers_save``, under the write lock, after the state they need is read again."""
-    sessions = type(session)._default_manager.select_for_update(of=("self",)).filter(pk=session.pk)
+    # order_by(): the models' default ordering would join participant and study (and lock them too)
+    sessions = type(session)._default_manager.select_for_update(of=("self",)).filter(pk=session.pk).order_by()
     session.status = next(iter(sessions.values_list("status", flat=True)), None)
     if not host().questionnaire_open(session):
         raise QuestionnaireError(errors.QUESTIONNAIRE_CLOSED)
-    state = Response.objects.select_for_update().filter(pk=response.pk).values_list("status", flat=True)
+    state = Response.objects.select_for_update(of=("self",)).filter(pk=response.pk).order_by().values_list(
+        "status", flat=True)
     status = next(iter(state), None)
     if status is None:  # erased meanwhile (the participant withdrew with erasure)
         raise QuestionnaireError(errors.QUESTIONNAIRE_CLOSED)
