@@ -94,12 +94,20 @@ def participant_list(*, study: Study, include_pilot: bool = True) -> QuerySet[Pa
     return qs if include_pilot else qs.filter(pilot=False)
 
 
-def session_by_id(*, session_id: object) -> Session | None:
-    """A session from an id a request carries (None for garbage); ownership is the service's check."""
+def session_by_id(*, participant: Participant, session_id: object) -> Session | None:
+    """The participant's own session from an id a request carries; None for garbage, an unknown id
+    or someone else's session (one answer for all three). The participant already loaded (with its
+    study) is attached, so the lookup joins nothing."""
     try:
         pk = int(str(session_id))
     except ValueError:
         return None
+    try:
+        session = Session.objects.get(pk=pk, participant=participant)
+    except (Session.DoesNotExist, OverflowError):  # OverflowError: an id beyond the database's integers
+        return None
+    session.participant = participant
+    return session
     try:
         return Session.objects.select_related("participant__study").get(pk=pk)
     except (Session.DoesNotExist, OverflowError):  # OverflowError: an id beyond the database's integers

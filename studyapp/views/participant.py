@@ -269,9 +269,9 @@ def answer(request: HttpRequest, participant: Participant) -> JsonResponse:
         inputs = _answer_inputs(data)
     except (ValueError, UnicodeDecodeError):
         return JsonResponse({"ok": False, "error": str(BAD_REQUEST_BODY)}, status=400)
-    session = selectors.session_by_id(session_id=data.get("session"))
+    session = selectors.session_by_id(participant=participant, session_id=data.get("session"))
     try:
-        if session is None:  # garbage or unknown id: same answer as someone else's session
+        if session is None:  # garbage, unknown or someone else's session: one answer
             raise QuestionnaireError(str(q_errors.WRONG_SESSION))
         saved = q_services.answers_save(participant=participant, session=session,
                                         instrument=str(data.get("instrument", "")), answers=inputs)
