@@ -288,9 +288,11 @@ def response_submit(
 
     The drafts are committed in their own transaction on purpose: a submit refused because an item
     is missing must not lose the answers that were given. A second submit (double click, second
-    tab, retry) returns the first result with ``created=False`` and changes nothing.
+    tab, retry) returns the first result with ``created=False`` and changes nothing. The study's
+    median time (for the speed flag) is read before the write lock is taken: a study-wide figure
+    that another submit meanwhile moves by one response at most.
     """
-    current = selectors.response_get(session=session, instrument=instrument) if answers else None
+    current = selectors.response_get(session=session, instrument=instrument)
     submitted = current is not None and current.status == Response.Status.SUBMITTED
     if answers and not submitted and not _all_autosaved(current, instrument, answers):
         try:
@@ -298,7 +300,10 @@ def response_submit(
         except QuestionnaireError:
             if not _is_submitted(session, instrument):
                 raise  # a real refusal; if a racing request submitted meanwhile, answer like a double submit
-    return _finalize(participant=participant, session=session, instrument=instrument, page_view_id=page_view_id)
+    median = None if submitted else selectors.study_median_duration_ms(
+        study=participant.study, instrument=instrument, exclude=current)
+    return _finalize(participant=participant, session=session, instrument=instrument, page_view_id=page_view_id,
+                     median=median)
 
 
 def _stored_form(item: Any, value: Any) -> tuple[Any, str]:
@@ -328,7 +333,8 @@ def _is_submitted(session: Model, instrument: str) -> bool:
 
 
 @transaction.atomic
-def _finalize(*, participant: Model, session: Model, instrument: str, page_view_id: int | None) -> SubmitResult:
+def _finalize(*, participant: Model, session: Model, instrument: str, page_view_id: int | None,
+              median: tuple[float | None, int] | None) -> SubmitResult:
     session = _locked_session(session)
     _check_owner(participant, session)
     inst = _instrument_for(session, instrument)
@@ -357,7 +363,7 @@ def _finalize(*, participant: Model, session: Model, instrument: str, page_view_
         page_view = _page_close(latest) if latest else None
     item_ms = sum(a.ms_on_item for a in answers.values())
     study = session.participant.study
-    median_ms, n = selectors.study_median_duration_ms(study=study, instrument=instrument, exclude=response)
+    median_ms, n = median or selectors.study_median_duration_ms(study=study, instrument=instrument, exclude=response)
     if n < SPEED_MIN_RESPONSES:
         median_ms = None
     response.duration_ms = item_ms or (page_view.ms if page_view else None) or 0
