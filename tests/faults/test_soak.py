@@ -19,10 +19,11 @@ from collections import Counter
 from typing import Any
 
 import httpx
+import psutil
 import pytest
 
 from studyapp.bench.load import LoadResult, answer_pages
-from tests.faults.conftest import kill, play_reconnecting
+from tests.faults.conftest import child, kill, play_reconnecting
 from tests.integration.test_live_session import enroll, play, stored
 from tests.stacks import LiveStack, wait_for
 
@@ -102,14 +103,27 @@ class Soak:
         self._kill_lock = threading.Lock()
 
     def kill_worker_of(self, session_id: int) -> None:
-        """``kill -9`` the live worker running this session (any live worker if none is recorded),
-        then start it again, as an operator's supervisor would."""
+        """``kill -9`` the live worker running this session, then start it again, as an operator's
+        supervisor would. The session records its runner as ``host:pid`` (a pool process): the
+        worker is the one whose process tree holds that pid; if none does, every live worker."""
         with self._kill_lock:
-            node = stored(self.live, session_id)["worker"].split("@")[0]
-            name = node if node in LIVE_WORKERS else self.rng.choice(LIVE_WORKERS)
-            kill(self.live, name)
+            runner = stored(self.live, session_id)["worker"]
+            pid = int(runner.rsplit(":", 1)[1]) if runner.rsplit(":", 1)[-1].isdigit() else None
+            names = [n for n in LIVE_WORKERS if pid is not None and _runs(child(self.live, n).pid, pid)]
+            for name in names or LIVE_WORKERS:
+                kill(self.live, name)
+                self.live.stack.start_worker(name=name, concurrency=WORKER_CONCURRENCY, queues=("live",))
             self.counts["kills"] += 1
-            self.live.stack.start_worker(name=name, concurrency=WORKER_CONCURRENCY, queues=("live",))
+            self.counts["kills_of_the_sessions_worker"] += bool(names)
+
+
+def _runs(worker_pid: int, pid: int) -> bool:
+    """Whether ``pid`` is the worker process or one of its pool's."""
+    try:
+        tree = psutil.Process(worker_pid)
+        return pid == worker_pid or pid in {c.pid for c in tree.children(recursive=True)}
+    except psutil.NoSuchProcess:
+        return False
 
 
 async def _until_interrupted(live: LiveStack, session_id: int) -> None:
