@@ -300,8 +300,7 @@ def response_submit(
         except QuestionnaireError:
             if not _is_submitted(session, instrument):
                 raise  # a real refusal; if a racing request submitted meanwhile, answer like a double submit
-    median = None if submitted else selectors.study_median_duration_ms(
-        study=participant.study, instrument=instrument, exclude=current)
+    median = selectors.study_median_duration_ms(study=participant.study, instrument=instrument, exclude=current)
     return _finalize(participant=participant, session=session, instrument=instrument, page_view_id=page_view_id,
                      median=median)
 
@@ -334,7 +333,7 @@ def _is_submitted(session: Model, instrument: str) -> bool:
 
 @transaction.atomic
 def _finalize(*, participant: Model, session: Model, instrument: str, page_view_id: int | None,
-              median: tuple[float | None, int] | None) -> SubmitResult:
+              median: tuple[float | None, int]) -> SubmitResult:
     session = _locked_session(session)
     _check_owner(participant, session)
     inst = _instrument_for(session, instrument)
@@ -363,7 +362,7 @@ def _finalize(*, participant: Model, session: Model, instrument: str, page_view_
         page_view = _page_close(latest) if latest else None
     item_ms = sum(a.ms_on_item for a in answers.values())
     study = session.participant.study
-    median_ms, n = median or selectors.study_median_duration_ms(study=study, instrument=instrument, exclude=response)
+    median_ms, n = median
     if n < SPEED_MIN_RESPONSES:
         median_ms = None
     response.duration_ms = item_ms or (page_view.ms if page_view else None) or 0

@@ -28,6 +28,9 @@ SESSION_RE = re.compile(r'data-session="(\d+)"')
 INSTRUMENT_RE = re.compile(r'data-instrument="([^"]+)"')
 TEXT_ITEM_RE = re.compile(r'<textarea id="t-([^"]+)"')
 CSRF_RE = re.compile(r'name="csrfmiddlewaretoken" value="([^"]+)"')
+#: the stress pace (seconds to read and answer an item; seconds within which everyone opens their link)
+STRESS_THINK_S = (0.5, 2.0)
+STRESS_ARRIVE_S = 5.0
 #: the trivial view (as the join bench's): ``/`` is a redirect that reads nothing, Django's own floor
 TRIVIAL_URL = "/"
 
@@ -200,8 +203,8 @@ async def ping_meanwhile(client: httpx.AsyncClient, result: LoadResult, rng: ran
 
 
 async def participant_flow(base_url: str, token: str, rng: random.Random, result: LoadResult,
-                           think_s: tuple[float, float] = (0.5, 2.0), *, ping: bool = False,
-                           arrive_s: float = 5.0) -> None:
+                           think_s: tuple[float, float] = STRESS_THINK_S, *, ping: bool = False,
+                           arrive_s: float = STRESS_ARRIVE_S) -> None:
     """Open the link, autosave each answer, submit each questionnaire, until the session's pages end;
     with ``ping`` the trivial view is asked meanwhile (its own random stream: the flow is unchanged)."""
 
@@ -226,8 +229,8 @@ async def participant_flow(base_url: str, token: str, rng: random.Random, result
 
 
 async def run_users(base_url: str, tokens: list[str], *, seed: int = 0,
-                    think_s: tuple[float, float] = (0.5, 2.0), ping: bool = False,
-                    arrive_s: float = 5.0) -> LoadResult:
+                    think_s: tuple[float, float] = STRESS_THINK_S, ping: bool = False,
+                    arrive_s: float = STRESS_ARRIVE_S) -> LoadResult:
     """All participants at once (opening their links within ``arrive_s`` seconds), each reading an
     item for ``think_s`` seconds before answering (and asking the trivial view meanwhile with ``ping``)."""
     result = LoadResult()

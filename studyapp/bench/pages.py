@@ -28,12 +28,13 @@ import time
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
+from studyapp.bench import load
 from studyapp.infra.config import BASE_DIR, var_dir_env
 
 USERS = 50
 MANY_USERS = 200
 #: (seconds an item takes to read and answer, seconds within which the participants arrive)
-STRESS_PACE = ((0.5, 2.0), 5.0)
+STRESS_PACE = (load.STRESS_THINK_S, load.STRESS_ARRIVE_S)
 HUMAN_PACE = ((2.0, 6.0), 30.0)
 #: the human pace four times faster: a quick run's smoke test of that run, not its figure
 QUICK_HUMAN_PACE = ((0.5, 1.5), 7.5)
@@ -95,12 +96,10 @@ def measure(users: int, pace: tuple[tuple[float, float], float] = STRESS_PACE) -
     """``users`` participants at once on a fresh private stack, at ``pace``: the p95s (ms), the
     errors, and the CPU seconds the load generator (this process) and the server used meanwhile, so
     a client starving the server on a small machine shows in the figures."""
-    from studyapp.bench.load import run_users
-
     think_s, arrive_s = pace
     with private_stack("studyapp.bench.load", "prepare", str(users)) as (base, tokens, _):
         server0, client0, wall0 = _server_cpu_s(), time.process_time(), time.perf_counter()
-        summary = asyncio.run(run_users(base, tokens, ping=True, think_s=think_s, arrive_s=arrive_s)).summary()
+        summary = asyncio.run(load.run_users(base, tokens, ping=True, think_s=think_s, arrive_s=arrive_s)).summary()
         return {**summary, "wall_s": round(time.perf_counter() - wall0, 1),
                 "client_cpu_s": round(time.process_time() - client0, 1),
                 "server_cpu_s": round(_server_cpu_s() - server0, 1)}

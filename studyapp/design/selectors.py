@@ -108,10 +108,6 @@ def session_by_id(*, participant: Participant, session_id: object) -> Session | 
         return None
     session.participant = participant
     return session
-    try:
-        return Session.objects.select_related("participant__study").get(pk=pk)
-    except (Session.DoesNotExist, OverflowError):  # OverflowError: an id beyond the database's integers
-        return None
 
 
 def schedule_rows(*, study: Study, include_pilot: bool = False) -> Iterator[dict[str, object]]:

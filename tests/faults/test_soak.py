@@ -108,7 +108,8 @@ class Soak:
         worker is the one whose process tree holds that pid; if none does, every live worker."""
         with self._kill_lock:
             runner = stored(self.live, session_id)["worker"]
-            pid = int(runner.rsplit(":", 1)[1]) if runner.rsplit(":", 1)[-1].isdigit() else None
+            _host, _, tail = runner.rpartition(":")  # lifecycle.worker_name(): "host:pid"
+            pid = int(tail) if tail.isdigit() else None
             names = [n for n in LIVE_WORKERS if pid is not None and _runs(child(self.live, n).pid, pid)]
             for name in names or LIVE_WORKERS:
                 kill(self.live, name)
